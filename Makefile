@@ -1,0 +1,36 @@
+# The two commands of the README: `make serve` and `make test`.
+# Both create .venv with the machine's python3 when it is missing.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed-stamp
+PORT ?= 5006
+ADDRESS ?= localhost
+export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba-cache
+
+.PHONY: serve test test-fast chromium bench clean
+
+$(STAMP): pyproject.toml
+	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e ".[test]"
+	@touch $(STAMP)
+
+serve: $(STAMP)
+	$(BIN)/panel serve app/explorer.py --address $(ADDRESS) --port $(PORT) \
+		--allow-websocket-origin $(ADDRESS):$(PORT) --liveness --warm
+
+chromium:
+	@bash scripts/ensure-chromium
+
+test: $(STAMP) chromium
+	$(BIN)/python -m pytest -q
+
+test-fast: $(STAMP)
+	$(BIN)/python -m pytest -q -m "not browser"
+
+bench: $(STAMP)
+	$(BIN)/python benchmarks/solver_speed.py
+
+clean:
+	rm -rf $(VENV) .numba-cache .pytest_cache

@@ -1,0 +1,25 @@
+"""sph1d solver: 1D SPH for shock waves in layered materials under hypervelocity impact.
+
+Implements the paper's method (standard SPH, eqs. 12-16, plus the pressure-based
+dissipation term in the continuity equation, eqs. 22-24) as read by
+PHYSICS.md. Public API:
+
+    cfg = load_case("al-glass-al")            # or a TOML case file
+    cfg = dataclasses.replace(cfg, alpha_rho=0.8)
+    res = simulate(cfg, on_frame=None, should_stop=None)
+"""
+
+from .cases import DESCRIPTIONS, PRESETS, config_from_dict, load_case, load_toml, to_toml
+from .config import Config, Layer
+from .errors import ConfigError, SimulationError
+from .materials import MATERIALS, Material, material
+from .result import Frame, Result
+from .simulate import simulate
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Config", "ConfigError", "DESCRIPTIONS", "Frame", "Layer", "MATERIALS", "Material", "PRESETS",
+    "Result", "SimulationError", "config_from_dict", "load_case", "load_toml", "material",
+    "simulate", "to_toml", "__version__",
+]

@@ -1,0 +1,198 @@
+"""Cases as data: the paper's six presets and TOML case files, built by one function.
+
+A case file (TOML) has this layout; the keys shown are required, every other
+Config field may be given at the top level:
+
+    alpha_rho = 0.3
+    gap = 0.0
+    n_per_length = 400
+    t_end = 0.75
+    [projectile]
+    rho0 = 1.0          # or: material = "aluminium" (library, physical units)
+    ca = 3.7
+    length = 0.5
+    velocity = 0.5
+    [target]
+    velocity = -0.5
+    [[target.layers]]
+    rho0 = 1.0
+    ca = 3.7
+    thickness = 0.2
+
+A body may name a library ``material`` instead of giving ``rho0`` and ``ca``;
+they then follow from the top-level ``impact_speed`` (km/s, default 10) and
+``reference_density`` (kg/m3, default the projectile material's density), by
+paper eq. 6. Explicit ``rho0``/``ca`` win over the material's.
+"""
+
+import tomllib
+from dataclasses import fields
+from pathlib import Path
+
+from .config import Config, Layer
+from .errors import ConfigError
+from .materials import material
+
+_AL = {"rho0": 1.0, "ca": 3.7, "thickness": 0.2, "name": "aluminium"}
+_ST = {"rho0": 1.0, "ca": 3.9, "thickness": 0.2, "name": "steel"}
+_GLASS = {"ca": 7.6, "thickness": 0.2, "name": "glass_epoxy"}
+_CARBON = {"ca": 1.1, "thickness": 0.2, "name": "carbon_epoxy"}
+
+
+def _real_case(alpha, beta, beta_rho0):
+    """A paper Table 3 case: alpha | beta | alpha hit by alpha, gauges over t in [0, 0.75]."""
+    beta = dict(beta, rho0=beta_rho0)
+    return {
+        "alpha_rho": 0.3, "gap": 0.0, "n_per_length": 400, "t_end": 0.75,
+        "projectile": {"rho0": 1.0, "ca": alpha["ca"], "length": 0.5, "velocity": 0.5,
+                       "name": alpha["name"]},
+        "target": {"velocity": -0.5, "layers": [alpha, beta, alpha]},
+    }
+
+
+_TEST = {
+    "alpha_rho": 0.3, "gap": 0.0, "n_per_length": 400, "t_end": 0.2,
+    "projectile": {"rho0": 1.0, "ca": 1.0, "length": 0.5, "velocity": 0.5, "name": "gamma"},
+    "target": {"velocity": -0.5, "layers": [
+        {"rho0": 1.0, "ca": 1.0, "thickness": 0.2, "name": "alpha"},
+        {"rho0": 0.5, "ca": 0.25, "thickness": 0.2, "name": "beta"},
+        {"rho0": 1.0, "ca": 1.0, "thickness": 0.2, "name": "alpha"}]},
+}
+
+#: The paper's cases (PHYSICS.md, "Cases"), in the case-file layout.
+PRESETS = {
+    "test-case": _TEST,
+    "test-case-gap": dict(_TEST, alpha_rho=0.8, gap=0.1),
+    "al-glass-al": _real_case(_AL, _GLASS, 1900 / 2700),
+    "al-carbon-al": _real_case(_AL, _CARBON, 1900 / 2700),
+    "st-glass-st": _real_case(_ST, _GLASS, 1900 / 8000),
+    "st-carbon-st": _real_case(_ST, _CARBON, 1900 / 8000),
+}
+
+#: One-line descriptions for ``sph1d cases`` and the app.
+DESCRIPTIONS = {
+    "test-case": "paper Table 2, no gap: Figs. 3 (alpha_rho = 0) and 4 (alpha_rho = 0.3), t = 0.2",
+    "test-case-gap": "paper Table 2 with gap 0.1, alpha_rho = 0.8: Fig. 5, t = 0.2",
+    "al-glass-al": "aluminium | glass epoxy | aluminium, gauges A-C to t = 0.75 (Figs. 6-8)",
+    "al-carbon-al": "aluminium | carbon epoxy | aluminium, gauges A-C to t = 0.75 (Figs. 6-8)",
+    "st-glass-st": "steel | glass epoxy | steel, gauges A-C to t = 0.75 (Figs. 6-8)",
+    "st-carbon-st": "steel | carbon epoxy | steel, gauges A-C to t = 0.75 (Figs. 6-8)",
+}
+
+_BODY_KEYS = {"rho0", "ca", "name", "material"}
+_SCALARS = {f.name for f in fields(Config)} - {"projectile", "layers", "projectile_velocity",
+                                               "target_velocity", "name"}
+_TOP_KEYS = _SCALARS | {"name", "projectile", "target", "impact_speed", "reference_density"}
+_REQUIRED_TOP = ("alpha_rho", "gap", "n_per_length", "t_end", "projectile", "target")
+
+
+def _table(value, where):
+    if not isinstance(value, dict):
+        raise ConfigError(f"{where} must be a table, got {value!r}")
+    return value
+
+
+def _only(table, allowed, where):
+    unknown = sorted(set(table) - set(allowed))
+    if unknown:
+        raise ConfigError(f"unknown key {unknown[0]!r} in {where} (allowed: {', '.join(sorted(allowed))})")
+
+
+def _body(table, where, length_key, materials_ctx, extra=()):
+    table = _table(table, where)
+    _only(table, _BODY_KEYS | {length_key, *extra}, where)
+    if length_key not in table:
+        raise ConfigError(f"missing key {length_key!r} in {where}")
+    values = dict(table)
+    if "material" in values:
+        mat = material(values["material"])
+        rho0, ca = mat.nondim(materials_ctx["impact_speed"], materials_ctx["reference_density"])
+        values.setdefault("rho0", rho0)
+        values.setdefault("ca", ca)
+        values.setdefault("name", mat.key)
+    for key in ("rho0", "ca"):
+        if key not in values:
+            raise ConfigError(f"missing key {key!r} in {where} (or give a library 'material')")
+    return Layer(values["rho0"], values["ca"], values[length_key], values.get("name", ""))
+
+
+def config_from_dict(data, name="custom"):
+    """Build a Config from a dict in the case-file layout (presets and TOML files)."""
+    data = _table(data, "case")
+    _only(data, _TOP_KEYS, "the top level")
+    for key in _REQUIRED_TOP:
+        if key not in data:
+            raise ConfigError(f"missing key {key!r} at the top level")
+    proj = _table(data["projectile"], "[projectile]")
+    target = _table(data["target"], "[target]")
+    _only(target, {"velocity", "layers"}, "[target]")
+    for key, table, where in (("velocity", proj, "[projectile]"), ("velocity", target, "[target]"),
+                              ("layers", target, "[target]")):
+        if key not in table:
+            raise ConfigError(f"missing key {key!r} in {where}")
+    layers = target["layers"]
+    if not isinstance(layers, list):
+        raise ConfigError(f"target.layers must be an array of tables, got {layers!r}")
+    if not layers:
+        raise ConfigError("target.layers must hold at least one layer")
+    ctx = {"impact_speed": data.get("impact_speed", 10.0), "reference_density": data.get("reference_density")}
+    if ctx["reference_density"] is None and "material" in proj:
+        ctx["reference_density"] = material(proj["material"]).density
+    if ctx["reference_density"] is None and any(isinstance(l, dict) and "material" in l for l in layers):
+        raise ConfigError("a layer names a material but neither the projectile's material "
+                          "nor 'reference_density' (kg/m3) is given")
+    kwargs = {k: data[k] for k in _SCALARS if k in data}
+    return Config(
+        name=data.get("name", name),
+        projectile=_body(proj, "[projectile]", "length", ctx, extra=("velocity",)),
+        layers=tuple(_body(l, f"target.layers[{k}]", "thickness", ctx) for k, l in enumerate(layers, 1)),
+        projectile_velocity=proj["velocity"],
+        target_velocity=target["velocity"],
+        **kwargs,
+    )
+
+
+def load_toml(path):
+    """Read a TOML case file; every problem is one ConfigError line starting with the file name."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError(f"{path}: cannot read: {exc.strerror if isinstance(exc, OSError) else exc}") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"{path}: not valid TOML: {exc}") from None
+    try:
+        return config_from_dict(data, name=path.stem)
+    except ConfigError as exc:
+        raise ConfigError(f"{path}: {exc}") from None
+
+
+def load_case(name_or_path):
+    """A preset by name (see PRESETS) or a TOML case file by path -> Config."""
+    if isinstance(name_or_path, str) and name_or_path in PRESETS:
+        return config_from_dict(PRESETS[name_or_path], name=name_or_path)
+    path = Path(name_or_path)
+    if path.suffix == ".toml" or path.exists():
+        return load_toml(path)
+    raise ConfigError(f"no preset or case file named {str(name_or_path)!r}; presets: {', '.join(PRESETS)}")
+
+
+def _toml_value(v):
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    return repr(v)
+
+
+def to_toml(config):
+    """The case file that rebuilds ``config`` exactly (load_toml round-trips it)."""
+    d = config.to_dict()
+    lines = [f"{k} = {_toml_value(v)}" for k, v in d.items() if not isinstance(v, dict)]
+    lines += ["", "[projectile]"] + [f"{k} = {_toml_value(v)}" for k, v in d["projectile"].items()]
+    lines += ["", "[target]", f"velocity = {_toml_value(d['target']['velocity'])}"]
+    for layer in d["target"]["layers"]:
+        lines += ["", "[[target.layers]]"] + [f"{k} = {_toml_value(v)}" for k, v in layer.items()]
+    return "\n".join(lines) + "\n"

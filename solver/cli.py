@@ -1,0 +1,170 @@
+"""Command line: ``sph1d`` (also ``python -m solver``).
+
+    sph1d cases
+    sph1d run CASE_OR_TOML [--alpha-rho A] [--gap G] [--n-per-length N]
+              [--t-end T] [--dt DT] [--gauges-csv PATH] [--profiles-csv PATH --at T]
+
+Every error is one line on stderr and a non-zero exit: 2 for bad input,
+1 for an unstable run, 130 when interrupted.
+"""
+
+import argparse
+import csv
+import dataclasses
+import sys
+
+import numpy as np
+
+from .cases import DESCRIPTIONS, PRESETS, load_case
+from .errors import ConfigError, SimulationError
+from .simulate import simulate
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, exit 2, as for every other bad input
+        raise ConfigError(message)
+
+
+def _positive_float(text):
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+
+
+def _int(text):
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+
+
+def build_parser():
+    parser = _Parser(prog="sph1d", description="1D SPH shock waves in layered materials "
+                     "(the paper's method with the pressure-based density term).")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    sub.add_parser("cases", help="list the preset cases")
+    run = sub.add_parser("run", help="run a preset or a TOML case file")
+    run.add_argument("case", help="preset name (see 'sph1d cases') or path to a .toml case file")
+    run.add_argument("--alpha-rho", type=_positive_float, help="coefficient of the new density term")
+    run.add_argument("--no-density-term", action="store_true", help="standard SPH (alpha_rho = 0)")
+    run.add_argument("--gap", type=_positive_float, help="gap between projectile and target")
+    run.add_argument("--n-per-length", type=_int, help="particles per unit length")
+    run.add_argument("--t-end", type=_positive_float, help="end time")
+    run.add_argument("--dt", type=_positive_float, help="fixed time step")
+    run.add_argument("--cfl", action="store_true", help="CFL time step (eq. 19) instead of a fixed dt")
+    run.add_argument("--kernel", help="gaussian, cubic, quartic, quadratic, truncated_gaussian")
+    run.add_argument("--gauges-csv", metavar="PATH", help="write the gauge histories (t,A,B,C,...)")
+    run.add_argument("--profiles-csv", metavar="PATH", help="write x,rho,p,u,h,material at --at")
+    run.add_argument("--at", type=_positive_float, metavar="T", help="time of the profiles")
+    run.add_argument("--quiet", action="store_true", help="no progress bar and no summary")
+    return parser
+
+
+def _overrides(args):
+    mapping = {"alpha_rho": args.alpha_rho, "gap": args.gap, "n_per_length": args.n_per_length,
+               "t_end": args.t_end, "dt": args.dt, "kernel": args.kernel}
+    out = {k: v for k, v in mapping.items() if v is not None}
+    if args.no_density_term:
+        out["density_term"] = False
+    if args.cfl:
+        out["time_step"] = "cfl"
+    return out
+
+
+def material_labels(config, result):
+    """Per particle: the body's material name, or 'projectile' / 'layer k'."""
+    names = [config.projectile.name or "projectile"]
+    names += [layer.name or f"layer {k}" for k, layer in enumerate(config.layers, 1)]
+    return [names[b] for b in result.body]
+
+
+def write_gauges_csv(path, result):
+    header = ",".join(("t",) + tuple(result.gauge_names))
+    np.savetxt(path, np.column_stack([result.t, result.gauges]), delimiter=",",
+               header=header, comments="", fmt="%.10g")
+
+
+def write_profiles_csv(path, config, result, at):
+    frame = result.frame_at(at)
+    labels = material_labels(config, result)
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["x", "rho", "p", "u", "h", "material"])
+        for k in range(frame.x.shape[0]):
+            w.writerow([f"{frame.x[k]:.10g}", f"{frame.rho[k]:.10g}", f"{frame.p[k]:.10g}",
+                        f"{frame.u[k]:.10g}", f"{frame.h[k]:.10g}", labels[k]])
+    return frame.t
+
+
+def _summary(config, result):
+    ns = result.wall_time / max(result.pairs, 1) * 1e9
+    print(f"{config.name}: {config.n_particles} particles, {result.n_steps} steps to t = "
+          f"{result.final.t:.4g} in {result.wall_time:.3f} s ({ns:.1f} ns per pair)")
+    print(f"{'gauge':>5} {'x0':>8} {'u_min':>9} {'u_max':>9} {'u_final':>9}")
+    x0 = np.concatenate([[0.0], np.cumsum([b.thickness for b in config.bodies])])
+    for k, name in enumerate(result.gauge_names):
+        g = result.gauges[:, k]
+        mid = config.gap + 0.5 * (x0[k + 1] + x0[k + 2])
+        print(f"{name:>5} {mid:8.4f} {g.min():9.4f} {g.max():9.4f} {g[-1]:9.4f}")
+    d = result.diagnostics
+    print(f"max p at t_end = {result.final.p.max():.5f}; momentum drift = "
+          f"{d['momentum'][-1] - d['momentum'][0]:.2e}")
+
+
+def _run(args):
+    if args.profiles_csv and args.at is None:
+        raise ConfigError("--profiles-csv needs --at T (the time of the profiles)")
+    if args.at is not None and not args.profiles_csv:
+        raise ConfigError("--at is only used with --profiles-csv PATH")
+    config = dataclasses.replace(load_case(args.case), **_overrides(args))
+    if args.at is not None and not 0.0 <= args.at <= config.t_end:
+        raise ConfigError(f"--at must be in [0, t_end = {config.t_end:g}], got {args.at:g}")
+    bar = None
+    if not args.quiet and sys.stderr.isatty():
+        from tqdm import tqdm
+        bar = tqdm(total=round(config.t_end, 6), unit="t", bar_format="{l_bar}{bar}| t = {n:.3f}/{total}")
+    try:
+        def progress(frame):
+            if bar is not None:
+                bar.n = round(frame.t, 6)
+                bar.refresh()
+        result = simulate(config, on_frame=progress, keep_frames=bool(args.profiles_csv))
+    finally:
+        if bar is not None:
+            bar.close()
+    if args.gauges_csv:
+        write_gauges_csv(args.gauges_csv, result)
+    if args.profiles_csv:
+        t = write_profiles_csv(args.profiles_csv, config, result, args.at)
+        if not args.quiet:
+            print(f"profiles at t = {t:.4g} -> {args.profiles_csv}")
+    if not args.quiet:
+        _summary(config, result)
+    return 0
+
+
+def main(argv=None):
+    try:
+        args = build_parser().parse_args(argv)
+        if args.command == "cases":
+            for name in PRESETS:
+                print(f"{name:15s} {DESCRIPTIONS[name]}")
+            return 0
+        return _run(args)
+    except ConfigError as exc:
+        print(f"sph1d: error: {exc}", file=sys.stderr)
+        return 2
+    except SimulationError as exc:
+        print(f"sph1d: {exc}", file=sys.stderr)
+        return 1
+    except OSError as exc:
+        print(f"sph1d: error: {exc.filename}: {exc.strerror}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("sph1d: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

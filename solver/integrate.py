@@ -1,0 +1,105 @@
+"""Leapfrog time integration of paper eq. 18a-e, in chunks of steps.
+
+The state carried between chunks is the half-step state of eq. 18:
+x = x^k, rho_h/u_h/h_h = values at k - 1/2, and the rates at k - 1. One step:
+
+    rho^k   = rho^{k-1/2} + dt_{k-1}/2 * rates^{k-1}          (18c predictor)
+    rates^k = rates(x^k, rho^k, u^k, h^k)                     (12, 13, 20a, 22)
+    rho^{k+1/2} = rho^{k-1/2} + (dt_{k-1} + dt_k)/2 * rates^k (18d)
+    x^{k+1} = x^k + dt_k u^{k+1/2}                            (18e)
+
+(and the same for u and h). With a constant dt this is exactly 18c-e; the
+first step (``first``) is 18a-b: the full-step values are the initial ones
+and the kick is dt/2. A variable dt (CFL mode) changes only at chunk
+boundaries. The smoothing length is advanced with rho and u, as PHYSICS.md
+reads eq. 20b.
+
+After every step the kernel records the gauge velocities at t_{k+1}
+(u^{k+1} = u^{k+1/2} + dt_k/2 * du^k) and checks the state; the first
+failure ends the chunk with a status code that ``simulate`` turns into a
+SimulationError.
+"""
+
+import math
+
+from ._jit import jit
+from .rates import compute_rates
+
+OK, NOT_FINITE, DENSITY_NONPOSITIVE, H_NONPOSITIVE, ORDER_LOST = range(5)
+
+
+@jit
+def check_state(x, rho_h, u_h, h_h):
+    """Return (status, particle) for the first broken particle, (OK, -1) if none."""
+    n = x.shape[0]
+    for i in range(n):
+        if not (math.isfinite(x[i]) and math.isfinite(rho_h[i])
+                and math.isfinite(u_h[i]) and math.isfinite(h_h[i])):
+            return NOT_FINITE, i
+    for i in range(n):
+        if rho_h[i] <= 0.0:
+            return DENSITY_NONPOSITIVE, i
+        if h_h[i] <= 0.0:
+            return H_NONPOSITIVE, i
+    for i in range(n - 1):
+        if x[i + 1] <= x[i]:
+            return ORDER_LOST, i
+    return OK, -1
+
+
+@jit
+def advance(x, rho_h, u_h, h_h, drho, du, dh, rho, u, h, m, rho0, c,
+            n_steps, dt, dt_prev, first, kind, cutoff, all_pairs,
+            alpha_rho, alpha_u, beta_u, variable_h, gauge_idx, gauge_u):
+    """Advance ``n_steps`` leapfrog steps of size ``dt`` in place.
+
+    ``rho, u, h`` are scratch arrays for the full-step values. ``gauge_u``
+    (n_steps, n_gauges) receives the gauge velocities after each step.
+    Returns (status, steps_done, particle, pairs_evaluated).
+    """
+    n = x.shape[0]
+    pairs = 0
+    for s in range(n_steps):
+        if first and s == 0:
+            for i in range(n):
+                rho[i] = rho_h[i]
+                u[i] = u_h[i]
+                h[i] = h_h[i]
+            kick = 0.5 * dt
+        else:
+            half = 0.5 * dt_prev
+            for i in range(n):
+                rho[i] = rho_h[i] + half * drho[i]
+                u[i] = u_h[i] + half * du[i]
+                h[i] = h_h[i] + half * dh[i]
+            kick = 0.5 * (dt_prev + dt)
+        pairs += compute_rates(x, rho, u, h, m, rho0, c, kind, cutoff, all_pairs,
+                               alpha_rho, alpha_u, beta_u, variable_h, drho, du, dh)
+        bad = False
+        for i in range(n):
+            rho_h[i] += kick * drho[i]
+            u_h[i] += kick * du[i]
+            h_h[i] += kick * dh[i]
+            x[i] += dt * u_h[i]
+            # one cheap test per particle; the detailed diagnosis only on failure
+            bad |= not (rho_h[i] > 0.0 and h_h[i] > 0.0 and abs(u_h[i]) < 1e300)
+            if i > 0:
+                bad |= not (x[i] > x[i - 1])
+        dt_prev = dt
+        for g in range(gauge_idx.shape[0]):
+            k = gauge_idx[g]
+            gauge_u[s, g] = u_h[k] + 0.5 * dt * du[k]
+        if bad:
+            status, particle = check_state(x, rho_h, u_h, h_h)
+            return status, s + 1, particle, pairs
+    return OK, n_steps, -1, pairs
+
+
+@jit
+def full_step(rho_h, u_h, h_h, drho, du, dh, dt_prev, rho, u, h):
+    """Full-step values at the current x: v^k = v^{k-1/2} + dt_{k-1}/2 rates^{k-1}."""
+    half = 0.5 * dt_prev
+    for i in range(rho_h.shape[0]):
+        rho[i] = rho_h[i] + half * drho[i]
+        u[i] = u_h[i] + half * du[i]
+        h[i] = h_h[i] + half * dh[i]
