@@ -98,9 +98,9 @@ def _only(table, allowed, where):
         raise ConfigError(f"unknown key {unknown[0]!r} in {where} (allowed: {', '.join(sorted(allowed))})")
 
 
-def _body(table, where, length_key, materials_ctx, extra=()):
+def _body(table, where, length_key, materials_ctx):
     table = _table(table, where)
-    _only(table, _BODY_KEYS | {length_key, *extra}, where)
+    _only(table, _BODY_KEYS | {length_key} | ({"velocity"} if length_key == "length" else set()), where)
     if length_key not in table:
         raise ConfigError(f"missing key {length_key!r} in {where}")
     values = dict(table)
@@ -125,6 +125,7 @@ def config_from_dict(data, name="custom"):
             raise ConfigError(f"missing key {key!r} at the top level")
     proj = _table(data["projectile"], "[projectile]")
     target = _table(data["target"], "[target]")
+    _only(proj, _BODY_KEYS | {"length", "velocity"}, "[projectile]")
     _only(target, {"velocity", "layers"}, "[target]")
     for key, table, where in (("velocity", proj, "[projectile]"), ("velocity", target, "[target]"),
                               ("layers", target, "[target]")):
@@ -144,7 +145,7 @@ def config_from_dict(data, name="custom"):
     kwargs = {k: data[k] for k in _SCALARS if k in data}
     return Config(
         name=data.get("name", name),
-        projectile=_body(proj, "[projectile]", "length", ctx, extra=("velocity",)),
+        projectile=_body(proj, "[projectile]", "length", ctx),
         layers=tuple(_body(l, f"target.layers[{k}]", "thickness", ctx) for k, l in enumerate(layers, 1)),
         projectile_velocity=proj["velocity"],
         target_velocity=target["velocity"],

@@ -45,7 +45,7 @@ def w_dw(kind, x, h):
         w = inv_h * (1.0 / _SQRT_PI) * math.exp(-s * s)
         return w, -2.0 * s * w * inv_h
     q = abs(x) * inv_h
-    sign = 1.0 if x >= 0.0 else -1.0
+    sign = 1.0 if x > 0.0 else (-1.0 if x < 0.0 else 0.0)  # dW/dx(0) = 0: odd, even with a kink
     if kind == TRUNCATED_GAUSSIAN:
         if q >= 3.0:
             return 0.0, 0.0
