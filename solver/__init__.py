@@ -14,12 +14,12 @@ from .config import Config, Layer
 from .errors import ConfigError, SimulationError
 from .materials import MATERIALS, Material, material
 from .result import Frame, Result
-from .simulate import simulate
+from .simulate import is_compiled, simulate, warm_up
 
 __version__ = "0.1.0"
 
 __all__ = [
     "Config", "ConfigError", "DESCRIPTIONS", "Frame", "Layer", "MATERIALS", "Material", "PRESETS",
     "Result", "SimulationError", "config_from_dict", "load_case", "load_toml", "material",
-    "simulate", "to_toml", "__version__",
+    "simulate", "to_toml", "is_compiled", "warm_up", "__version__",
 ]

@@ -9,7 +9,6 @@ Every error is one line on stderr and a non-zero exit: 2 for bad input,
 """
 
 import argparse
-import csv
 import dataclasses
 import sys
 
@@ -17,6 +16,7 @@ import numpy as np
 
 from .cases import DESCRIPTIONS, PRESETS, load_case
 from .errors import ConfigError, SimulationError
+from .export import gauges_csv, material_labels, profiles_csv
 from .simulate import simulate
 
 
@@ -72,31 +72,6 @@ def _overrides(args):
     return out
 
 
-def material_labels(config, result):
-    """Per particle: the body's material name, or 'projectile' / 'layer k'."""
-    names = [config.projectile.name or "projectile"]
-    names += [layer.name or f"layer {k}" for k, layer in enumerate(config.layers, 1)]
-    return [names[b] for b in result.body]
-
-
-def write_gauges_csv(path, result):
-    header = ",".join(("t",) + tuple(result.gauge_names))
-    np.savetxt(path, np.column_stack([result.t, result.gauges]), delimiter=",",
-               header=header, comments="", fmt="%.10g")
-
-
-def write_profiles_csv(path, config, result, at):
-    frame = result.frame_at(at)
-    labels = material_labels(config, result)
-    with open(path, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(["x", "rho", "p", "u", "h", "material"])
-        for k in range(frame.x.shape[0]):
-            w.writerow([f"{frame.x[k]:.10g}", f"{frame.rho[k]:.10g}", f"{frame.p[k]:.10g}",
-                        f"{frame.u[k]:.10g}", f"{frame.h[k]:.10g}", labels[k]])
-    return frame.t
-
-
 def _summary(config, result):
     ns = result.wall_time / max(result.pairs, 1) * 1e9
     print(f"{config.name}: {config.n_particles} particles, {result.n_steps} steps to t = "
@@ -134,11 +109,14 @@ def _run(args):
         if bar is not None:
             bar.close()
     if args.gauges_csv:
-        write_gauges_csv(args.gauges_csv, result)
+        with open(args.gauges_csv, "w") as fh:
+            fh.write(gauges_csv(result.t, result.gauges, result.gauge_names))
     if args.profiles_csv:
-        t = write_profiles_csv(args.profiles_csv, config, result, args.at)
+        frame = result.frame_at(args.at)
+        with open(args.profiles_csv, "w") as fh:
+            fh.write(profiles_csv(frame, material_labels(config, result.body)))
         if not args.quiet:
-            print(f"profiles at t = {t:.4g} -> {args.profiles_csv}")
+            print(f"profiles at t = {frame.t:.4g} -> {args.profiles_csv}")
     if not args.quiet:
         _summary(config, result)
     return 0

@@ -9,6 +9,7 @@ failed stability check into a SimulationError that says what to change.
 
 import math
 import time
+from dataclasses import replace
 
 import numpy as np
 
@@ -138,3 +139,16 @@ def simulate(config, on_frame=None, should_stop=None, keep_frames=True):
         wall_time=time.perf_counter() - started,
         cancelled=cancelled,
     )
+
+
+def is_compiled():
+    """True once the leapfrog kernel is compiled (or loaded from the cache) in this process."""
+    return bool(integrate.advance.signatures)
+
+
+def warm_up():
+    """Compile (or load from the cache) every kernel a run can use; ~0.5 s warm, 5-10 s cold."""
+    from .config import Config
+    tiny = Config(n_per_length=20, t_end=4e-4, frame_dt=2e-4)
+    simulate(tiny)
+    simulate(replace(tiny, time_step="cfl"))

@@ -1,0 +1,1 @@
+"""sph1d explorer: a Panel app that streams the SPH solver's runs into the browser."""

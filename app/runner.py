@@ -1,0 +1,164 @@
+"""Background runs for one browser session: a worker thread, the newest job wins.
+
+No Panel here: the worker only fills a RunRecord (frames, status, error) that
+the session's periodic callback reads. Frames are tagged by the record they
+belong to, so a cancelled run's frames never reach the plots: the session
+only ever reads the record it submitted last.
+"""
+
+import itertools
+import logging
+import threading
+import time
+
+from solver import SimulationError, is_compiled, simulate
+
+log = logging.getLogger(__name__)
+
+
+class Job:
+    """Something the worker runs: ``execute(should_stop)`` fills the record."""
+
+    def __init__(self):
+        self.run_id = None
+        self.status = "queued"  # queued, compiling, running, done, cancelled, failed
+        self.error = None
+        self.cancelled = False
+        self.submitted = time.perf_counter()
+        self.finished_at = None
+
+    @property
+    def finished(self):
+        return self.status in ("done", "cancelled", "failed")
+
+    def run(self, should_stop):
+        self.status = "running" if is_compiled() else "compiling"
+        try:
+            self.execute(should_stop)
+        except SimulationError as exc:
+            self.error, self.status = str(exc), "failed"
+        except Exception as exc:  # a bug must not kill the worker or the server
+            log.exception("run %s failed", self.run_id)
+            self.error, self.status = f"internal error: {exc!r}", "failed"
+        else:
+            self.status = "cancelled" if self.cancelled or should_stop() else "done"
+        self.finished_at = time.perf_counter()
+
+
+class RunRecord(Job):
+    """One simulate() call; frames are appended as the worker produces them."""
+
+    def __init__(self, config):
+        super().__init__()
+        self.config = config
+        self.frames = []
+        self.result = None
+        self.first_frame_at = None
+
+    def _add(self, frame):
+        if self.first_frame_at is None:
+            self.first_frame_at = time.perf_counter()
+            self.status = "running"
+        self.frames.append(frame)
+
+    def execute(self, should_stop):
+        self.result = simulate(self.config, on_frame=self._add, should_stop=should_stop)
+
+    @property
+    def progress(self):
+        """Fraction of t_end computed so far."""
+        return self.frames[-1].t / self.config.t_end if self.frames else 0.0
+
+
+class BatchRecord(Job):
+    """Several configs one after the other (the compare view): label -> Result or error."""
+
+    def __init__(self, configs):
+        super().__init__()
+        self.configs = dict(configs)
+        self.results = {}
+        self.errors = {}
+
+    def execute(self, should_stop):
+        for label, config in self.configs.items():
+            if should_stop():
+                return
+            try:
+                self.results[label] = simulate(config, should_stop=should_stop, keep_frames=False)
+            except SimulationError as exc:
+                self.errors[label] = str(exc)
+
+    @property
+    def progress(self):
+        return (len(self.results) + len(self.errors)) / max(1, len(self.configs))
+
+
+class Runner:
+    """A daemon worker thread, started on the first submit, that runs the newest job.
+
+    ``submit`` cancels the job in progress (it stops at its next chunk, within
+    milliseconds) and any queued one; ``close`` stops and joins the thread.
+    """
+
+    _ids = itertools.count(1)
+
+    def __init__(self, name="sph1d-solver"):
+        self.name = name
+        self._cv = threading.Condition()
+        self._pending = None
+        self._current = None
+        self._closed = False
+        self._thread = None
+
+    def submit(self, job):
+        with self._cv:
+            if self._closed:
+                raise RuntimeError("runner is closed")
+            job.run_id = next(self._ids)
+            for old in (self._current, self._pending):
+                if old is not None:
+                    old.cancelled = True
+            if self._pending is not None:
+                self._pending.status = "cancelled"
+            self._pending = job
+            if self._thread is None:
+                self._thread = threading.Thread(target=self._loop, name=self.name, daemon=True)
+                self._thread.start()
+            self._cv.notify()
+        return job
+
+    def cancel(self):
+        with self._cv:
+            for job in (self._current, self._pending):
+                if job is not None:
+                    job.cancelled = True
+
+    def _loop(self):
+        while True:
+            with self._cv:
+                while self._pending is None and not self._closed:
+                    self._cv.wait()
+                if self._closed:
+                    return
+                job, self._pending = self._pending, None
+                self._current = job
+            job.run(lambda: job.cancelled or self._closed)
+            with self._cv:
+                self._current = None
+
+    @property
+    def alive(self):
+        return self._thread is not None and self._thread.is_alive()
+
+    def close(self, timeout=5.0):
+        """Stop the worker; returns True when the thread has ended."""
+        with self._cv:
+            self._closed = True
+            for job in (self._current, self._pending):
+                if job is not None:
+                    job.cancelled = True
+            self._cv.notify()
+        if self._thread is not None:
+            self._thread.join(timeout)
+            return not self._thread.is_alive()
+        return True

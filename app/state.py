@@ -1,0 +1,435 @@
+"""Session state and logic of the explorer: a Viewer testable without a browser.
+
+Data flow: a parameter change -> ``restart`` builds a Config and submits it to
+this session's Runner (a worker thread); the worker appends frames to the
+RunRecord; ``tick`` (a periodic callback in the session, every TICK_MS)
+reads only the newest record, streams its new gauge rows into a Buffer, moves
+the playhead and sends the frame under it through a Pipe. The solver never
+waits for the browser, and frames of a cancelled run are never read.
+"""
+
+import io
+import logging
+import time
+from functools import partial
+
+import holoviews as hv
+import numpy as np
+import pandas as pd
+import panel as pn
+import param
+from holoviews.streams import Buffer, Pipe, Stream
+
+import solver
+from solver import PRESETS, ConfigError, Layer
+from solver.export import gauges_csv, material_labels, profiles_csv
+from solver.kernels import KERNELS
+from solver.materials import MATERIALS
+
+from . import plots, query
+from .runner import BatchRecord, Runner, RunRecord
+
+log = logging.getLogger(__name__)
+
+TICK_MS = 40
+BODIES = ("projectile", "layer1", "layer2", "layer3")
+BODY_TITLES = {"projectile": "Projectile", "layer1": "Target layer 1", "layer2": "Target layer 2",
+               "layer3": "Target layer 3"}
+REAL_CASES = ["al-glass-al", "al-carbon-al", "st-glass-st", "st-carbon-st"]
+CURRENT = "current settings"
+_MATERIAL_CHOICES = ["custom"] + list(MATERIALS)
+_Cursor = Stream.define("Cursor", t=0.0)
+
+
+def _rho0(default):
+    return param.Number(default, bounds=(0.01, 20.0), step=0.01, doc="reference density rho0 "
+                        "(units of the projectile's density)")
+
+
+def _ca(default):
+    return param.Number(default, bounds=(0.01, 50.0), step=0.01, doc="Cauchy number Ca = rho0 u^2/K")
+
+
+def _material():
+    return param.Selector(default="custom", objects=_MATERIAL_CHOICES,
+                          doc="library material in physical units, or custom rho0/Ca")
+
+
+class Explorer(pn.viewable.Viewer):
+    """The live explorer of one browser session."""
+
+    preset = param.Selector(default="al-glass-al", objects=list(PRESETS), doc="the paper's cases")
+    impact_speed = param.Number(10.0, bounds=(0.5, 30.0), step=0.5, doc="impact speed (km/s)")
+    reference_density = param.Number(2700.0, bounds=(100.0, 25000.0), step=10.0,
+                                      doc="projectile density (kg/m3): the density scale")
+    material_projectile = _material()
+    rho0_projectile = _rho0(1.0)
+    ca_projectile = _ca(3.7)
+    material_layer1 = _material()
+    rho0_layer1 = _rho0(1.0)
+    ca_layer1 = _ca(3.7)
+    material_layer2 = _material()
+    rho0_layer2 = _rho0(0.7037)
+    ca_layer2 = _ca(7.6)
+    material_layer3 = _material()
+    rho0_layer3 = _rho0(1.0)
+    ca_layer3 = _ca(3.7)
+    alpha_rho = param.Number(0.3, bounds=(0.0, 2.0), step=0.01, doc="coefficient of the new term")
+    density_term = param.Boolean(True, doc="the paper's new density term (eq. 22)")
+    gap = param.Number(0.0, bounds=(0.0, 0.5), step=0.01, doc="gap projectile-target")
+    n_per_length = param.Integer(400, bounds=(50, 4000), step=50, doc="particles per unit length")
+    t_end = param.Number(0.75, bounds=(0.01, 3.0), step=0.01, doc="end time")
+    kernel = param.Selector(default="gaussian", objects=list(KERNELS))
+    time_step = param.Selector(default="fixed", objects=["fixed", "cfl"])
+    dt = param.Number(1e-4, bounds=(1e-6, 1e-3), doc="fixed time step")
+    omega = param.Number(0.25, bounds=(0.01, 1.0), step=0.01, doc="CFL safety factor (eq. 19)")
+
+    playing = param.Boolean(True)
+    speed = param.Number(0.25, bounds=(0.01, 2.0), step=0.01, doc="playback: time units per second")
+    time = param.Number(0.0, bounds=(0.0, 0.75), step=0.0025, doc="playhead")
+    progress = param.Integer(0, bounds=(0, 100))
+    status = param.String("")
+    message = param.String("", doc="the last error or warning shown to the user")
+    compare_cases = param.ListSelector(default=list(REAL_CASES), objects=list(PRESETS) + [CURRENT])
+    compare_status = param.String("")
+    legend = param.String("")
+
+    CONFIG_PARAMS = ("impact_speed", "reference_density",
+                     *(f"{k}_{b}" for b in BODIES for k in ("material", "rho0", "ca")),
+                     "alpha_rho", "density_term", "gap", "n_per_length", "t_end", "kernel",
+                     "time_step", "dt", "omega")
+    URL_PARAMS = ("preset",) + CONFIG_PARAMS
+
+    def __init__(self, **params):
+        preset = params.get("preset", self.param.preset.default)
+        super().__init__(preset=preset)
+        self._doc = pn.state.curdoc
+        self._notifications = pn.state.notifications if self._doc is not None else None
+        self._names = {}
+        self._geometry = None
+        self.runner = Runner("sph1d-solver")
+        self.compare_runner = Runner("sph1d-compare")
+        self._record = None
+        self._compare = None
+        self._compare_sent = -1
+        self._started = self._closed = False
+        self._periodic = None
+        self._ticking = False
+        self._last_tick = None
+        self._frame_index = -1
+        self._sent_frames = 0
+        self._notified = set()
+        self._layout = None
+        self._apply_preset(preset)
+        self.param.update(**{k: v for k, v in params.items() if k != "preset"})
+        cfg = self._safe_config() or solver.load_case(preset)
+        self._view_config(cfg)
+        self._profile_pipe = Pipe(data=plots.empty_profile())
+        self._gauge_buffer = Buffer(self._gauge_frame(cfg.gauge_names), length=1_000_000, index=False)
+        self._cursor = _Cursor(t=0.0)
+        self._compare_pipe = Pipe(data={})
+        if self._doc is not None and self._doc.session_context is not None:
+            pn.state.on_session_destroyed(self._on_session_destroyed)
+
+    # ----- configuration ------------------------------------------------
+    def _apply_preset(self, name):
+        cfg = solver.load_case(name)
+        values = {"alpha_rho": cfg.alpha_rho, "gap": cfg.gap, "n_per_length": cfg.n_per_length,
+                  "t_end": cfg.t_end, "density_term": cfg.density_term, "kernel": cfg.kernel,
+                  "time_step": cfg.time_step, "dt": cfg.dt, "omega": cfg.omega}
+        for key, body in zip(BODIES, cfg.bodies):
+            values.update({f"material_{key}": "custom", f"rho0_{key}": body.rho0, f"ca_{key}": body.ca})
+            self._names[key] = body.name
+        self._geometry = cfg
+        self.param.update(**values)
+
+    @param.depends("preset", watch=True)
+    def _on_preset(self):
+        self._apply_preset(self.preset)
+
+    @param.depends("impact_speed", "reference_density", *(f"material_{b}" for b in BODIES), watch=True)
+    def _on_material(self):
+        """Library materials give rho0 and Ca from the impact speed (paper eq. 6)."""
+        values = {}
+        if self.material_projectile != "custom":
+            values["reference_density"] = MATERIALS[self.material_projectile].density
+        ref = values.get("reference_density", self.reference_density)
+        for b in BODIES:
+            key = getattr(self, f"material_{b}")
+            if key != "custom":
+                rho0, ca = MATERIALS[key].nondim(self.impact_speed, ref)
+                values[f"rho0_{b}"], values[f"ca_{b}"] = round(rho0, 6), round(ca, 6)
+                self._names[b] = key
+        self.param.update(**values)
+
+    def config(self):
+        """The solver Config of the current controls (ConfigError if refused)."""
+        geo = self._geometry
+        bodies = [Layer(getattr(self, f"rho0_{b}"), getattr(self, f"ca_{b}"), g.thickness, self._names[b])
+                  for b, g in zip(BODIES, geo.bodies)]
+        frame_dt = max(geo.frame_dt, self.t_end / 600)  # at most ~600 frames per run
+        return solver.Config(
+            name=self.preset, projectile=bodies[0], layers=tuple(bodies[1:]),
+            projectile_velocity=geo.projectile_velocity, target_velocity=geo.target_velocity,
+            gap=self.gap, n_per_length=self.n_per_length, alpha_rho=self.alpha_rho,
+            density_term=self.density_term, kernel=self.kernel, time_step=self.time_step,
+            dt=self.dt, omega=self.omega, t_end=self.t_end, frame_dt=frame_dt)
+
+    def _safe_config(self):
+        try:
+            return self.config()
+        except ConfigError:
+            return None
+
+    @param.depends(*CONFIG_PARAMS, watch=True)
+    def _on_config(self):
+        self._write_url()
+        self.restart()
+
+    # ----- URL ----------------------------------------------------------
+    def apply_query(self, args):
+        """Apply URL query values; refused ones are reported and the defaults kept."""
+        updates, errors = query.parse(args, self, self.URL_PARAMS)
+        if "preset" in updates:
+            self.preset = updates.pop("preset")
+        if updates:
+            self.param.update(**updates)
+        if errors:
+            self._warn("; ".join(errors))
+        return errors
+
+    def _write_url(self):
+        if self._doc is not None and pn.state.location is not None:
+            pn.state.location.update_query(**query.encode(self, self.URL_PARAMS))
+
+    # ----- running --------------------------------------------------------
+    def start(self, periodic=True):
+        """First run of the session (called on page load, not at import)."""
+        if self._started or self._closed:
+            return
+        self._started = True
+        if periodic:
+            # Bokeh's own periodic callback: Panel's waits for the browser's
+            # "document ready", which some layouts never send (see NOTES)
+            self._periodic = self._doc.add_periodic_callback(self.tick, TICK_MS)
+        self.restart()
+
+    def restart(self):
+        """Cancel the run in progress and start one with the current controls."""
+        if not self._started or self._closed:
+            return
+        try:
+            cfg = self.config()
+        except ConfigError as exc:
+            self._fail(f"Settings refused: {exc}")
+            return
+        self._record = self.runner.submit(RunRecord(cfg))
+        self._view_config(cfg)
+        self._sent_frames = 0
+        self._frame_index = -1
+        self._gauge_buffer.clear()
+        self._ticking = True
+        try:
+            self.param.time.bounds = (0.0, cfg.t_end)
+            self.param.update(time=0.0, playing=True, progress=0)
+        finally:
+            self._ticking = False
+        self.status = "compiling the solver (first run in this server process)..." \
+            if not solver.is_compiled() else "starting..."
+
+    def _view_config(self, cfg):
+        self._shown_config = cfg
+        self._colors = plots.material_colors(cfg)
+        self.legend = plots.legend_html(self._colors)
+        self._ranges = plots.axis_ranges(cfg)
+        self._labels = material_labels(cfg, np.repeat(np.arange(len(cfg.bodies)), cfg.body_counts()))
+
+    @staticmethod
+    def _gauge_frame(names, t=(), u=None):
+        u = np.zeros((0, len(names))) if u is None else u
+        return pd.DataFrame({"t": np.asarray(t, dtype=float),
+                             **{g: u[:, k] for k, g in enumerate(names)}})
+
+    def tick(self):
+        """Periodic callback: stream what the worker produced since the last tick."""
+        now = time.perf_counter()
+        wall = 0.0 if self._last_tick is None else min(now - self._last_tick, 0.25)
+        self._last_tick = now
+        try:
+            self._tick_run(wall)
+            self._tick_compare()
+        except Exception:  # never let a display bug kill the session's callback
+            log.exception("tick failed")
+
+    def _tick_run(self, wall):
+        rec = self._record
+        if rec is None:
+            return
+        frames = rec.frames
+        n = len(frames)
+        cfg = rec.config
+        if n > self._sent_frames:
+            new = frames[self._sent_frames:n]
+            self._gauge_buffer.send(self._gauge_frame(
+                cfg.gauge_names, np.concatenate([f.gauge_t for f in new]),
+                np.concatenate([f.gauge_u for f in new])))
+            self._sent_frames = n
+        if n:
+            newest = frames[n - 1].t
+            if self.playing:
+                t = min(self.time + self.speed * wall, newest)
+                self._set_time(t)
+                if rec.finished and t >= newest:
+                    self.playing = False
+            self._show(rec, self.time)
+        self.progress = int(round(100 * rec.progress))
+        self.status = self._status_text(rec)
+        if rec.status == "failed" and rec.run_id not in self._notified:
+            self._notified.add(rec.run_id)
+            self._fail(rec.error)
+
+    def _status_text(self, rec):
+        t_now = rec.frames[-1].t if rec.frames else 0.0
+        if rec.status == "compiling":
+            return "compiling the solver (first run in this server process, a few seconds)..."
+        if rec.status == "running":
+            return f"running: t = {t_now:.3f} of {rec.config.t_end:g}"
+        if rec.status == "done":
+            wall = rec.finished_at - rec.submitted
+            return (f"done: {rec.config.n_particles} particles, {rec.result.n_steps} steps "
+                    f"in {wall:.2f} s")
+        if rec.status == "failed":
+            return f"stopped at t = {t_now:.3f}: {rec.error}"
+        return rec.status
+
+    def _set_time(self, t):
+        self._ticking = True
+        try:
+            self.time = t
+        finally:
+            self._ticking = False
+
+    @param.depends("time", watch=True)
+    def _on_scrub(self):
+        if self._ticking:
+            return
+        self.playing = False
+        if self._record is not None:
+            self._show(self._record, self.time)
+
+    def _show(self, rec, t):
+        frames = rec.frames
+        if not frames:
+            return
+        times = [frames[0].t, frames[-1].t]
+        k = int(np.clip(round((t - times[0]) / rec.config.frame_dt), 0, len(frames) - 1))
+        if k == self._frame_index:
+            return
+        self._frame_index = k
+        f = frames[k]
+        self._profile_pipe.send(plots.profile_data(f, self._labels, rec.config.body_counts(), self._colors))
+        self._cursor.event(t=f.t)
+
+    def restart_playback(self, *_):
+        self._set_time(0.0)
+        self.playing = True
+
+    # ----- compare ----------------------------------------------------------
+    def run_compare(self, *_):
+        configs = {}
+        for name in self.compare_cases:
+            try:
+                configs[name] = self.config() if name == CURRENT else solver.load_case(name)
+            except ConfigError as exc:
+                self._fail(f"Settings refused: {exc}")
+                return
+        if not configs:
+            self.compare_status = "choose at least one case"
+            return
+        self._compare = self.compare_runner.submit(BatchRecord(configs))
+        self._compare_sent = -1
+        self.compare_status = f"computing {len(configs)} runs..."
+
+    def _tick_compare(self):
+        job = self._compare
+        if job is None:
+            return
+        done = len(job.results) + len(job.errors)
+        if done != self._compare_sent:
+            self._compare_sent = done
+            self._compare_pipe.send({label: (r.t, r.gauges) for label, r in job.results.items()})
+            self.compare_status = f"{done} of {len(job.configs)} runs done" + (
+                "; " + "; ".join(f"{k}: {v}" for k, v in job.errors.items()) if job.errors else "")
+
+    # ----- messages, export, lifecycle -----------------------------------
+    def _fail(self, text):
+        self.message = text
+        self.status = text
+        if self._notifications is not None:
+            self._notifications.error(text, duration=10000)
+        log.info("user-facing error: %s", text)
+
+    def _warn(self, text):
+        self.message = text
+        if self._notifications is not None:
+            self._notifications.warning(text, duration=10000)
+
+    def gauges_csv(self):
+        rec = self._record
+        if rec is None or not rec.frames:
+            return io.StringIO("")
+        fr = rec.frames
+        return io.StringIO(gauges_csv(np.concatenate([f.gauge_t for f in fr]),
+                                      np.concatenate([f.gauge_u for f in fr]), rec.config.gauge_names))
+
+    def profiles_csv(self):
+        rec = self._record
+        if rec is None or not rec.frames:
+            return io.StringIO("")
+        k = max(self._frame_index, 0)
+        return io.StringIO(profiles_csv(rec.frames[k], self._labels))
+
+    def close(self):
+        """Stop this session's threads and callback (idempotent)."""
+        self._closed = True
+        if self._periodic is not None:
+            try:
+                self._doc.remove_periodic_callback(self._periodic)
+            except ValueError:  # already removed with the session
+                pass
+            self._periodic = None
+        self.runner.close()
+        self.compare_runner.close()
+
+    def _on_session_destroyed(self, session_context):
+        self.close()
+
+    # ----- views ---------------------------------------------------------------
+    def _profile_view(self, quantity, data):
+        return plots.profile_plot(data, quantity, self._ranges)
+
+    def _gauge_view(self, data):
+        return plots.gauge_plot(data, self._shown_config.gauge_names, self._ranges)
+
+    def _compare_view(self, gauge, data):
+        u = (-0.6, 0.6)
+        t_end = max([r[0][-1] for r in data.values()], default=0.75)
+        k = "ABC".index(gauge)
+        return plots.compare_plot({lab: (t, g[:, k]) for lab, (t, g) in data.items()}, gauge, t_end, u)
+
+    def __panel__(self):
+        if self._layout is None:
+            from .widgets import build_layout
+            self._layout = build_layout(self)
+        return self._layout
+
+    def plots(self):
+        """The HoloViews objects of the explorer tab (profiles, gauges) and the compare tab."""
+        profiles = [hv.DynamicMap(partial(self._profile_view, q), streams=[self._profile_pipe])
+                    for q in ("rho", "p", "u")]
+        gauges = (hv.DynamicMap(self._gauge_view, streams=[self._gauge_buffer]) *
+                  hv.DynamicMap(plots.cursor, streams=[self._cursor])).opts(
+            hv.opts.Overlay(width=640, height=300))
+        compare = [hv.DynamicMap(partial(self._compare_view, g), streams=[self._compare_pipe])
+                   for g in "ABC"]
+        return profiles, gauges, compare
