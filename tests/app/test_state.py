@@ -1,0 +1,167 @@
+"""The explorer's state and logic, without a browser (Panel applies updates synchronously)."""
+
+import dataclasses
+import threading
+
+import numpy as np
+import pytest
+
+import solver
+from app.state import Explorer
+
+
+def _done(e):
+    return lambda: e._record is not None and e._record.finished and not e.playing
+
+
+def test_first_run_streams_frames_into_the_plots(explorer_factory, tick_until):
+    e = explorer_factory(preset="test-case", speed=2.0)
+    e.start(periodic=False)
+    tick_until(e, _done(e))
+    rec = e._record
+    assert rec.status == "done"
+    data = e._profile_pipe.data
+    assert len(data["x"]) == 440 and data["t"] == pytest.approx(0.2)
+    assert e._gauge_buffer.data.shape == (2001, 4)
+    ref = solver.simulate(e.config())
+    np.testing.assert_array_equal(data["p"], ref.final.p)
+    np.testing.assert_array_equal(e._gauge_buffer.data["B"].to_numpy(), ref.gauge("B"))
+    assert e.progress == 100 and e.status.startswith("done: 440 particles")
+
+
+def test_changing_a_parameter_starts_a_new_run(explorer_factory, tick_until):
+    e = explorer_factory(preset="test-case", speed=2.0)
+    e.start(periodic=False)
+    tick_until(e, _done(e))
+    first = e._record
+    e.alpha_rho = 0.55
+    assert e._record is not first and e._record.config.alpha_rho == 0.55
+    tick_until(e, _done(e))
+    ref = solver.simulate(dataclasses.replace(first.config, alpha_rho=0.55))
+    np.testing.assert_array_equal(e._profile_pipe.data["rho"], ref.final.rho)
+
+
+def test_change_during_a_run_cancels_it_and_drops_its_frames(explorer_factory, tick_until):
+    e = explorer_factory(preset="al-glass-al", n_per_length=2000, speed=2.0)
+    e.start(periodic=False)
+    old = e._record
+    tick_until(e, lambda: len(old.frames) >= 3)
+    sent = []
+    original = e._profile_pipe.send
+    e._profile_pipe.send = lambda data: (sent.append(data), original(data))
+    e.alpha_rho = 0.6
+    new = e._record
+    tick_until(e, lambda: old.finished, timeout=10)
+    assert old.status == "cancelled"
+    assert old.frames[-1].t < old.config.t_end
+    n_old = len(old.frames)
+    tick_until(e, lambda: len(new.frames) >= 5)
+    assert len(old.frames) == n_old  # the cancelled worker stopped producing
+    new_x = {id(f.x) for f in new.frames}
+    assert sent and all(id(d["x"]) in new_x for d in sent)  # only the new run reached the plots
+    e.close()
+
+
+def test_unstable_configuration_reports_and_the_app_recovers(explorer_factory, tick_until):
+    e = explorer_factory(preset="test-case", speed=2.0)
+    e.start(periodic=False)
+    e.param.update(n_per_length=2000, dt=1e-3)
+    tick_until(e, lambda: e._record.status == "failed")
+    e.tick()
+    assert "run unstable" in e.message and "CFL" in e.message and "dt <=" in e.message
+    assert e.status.startswith("stopped at t =")
+    e.dt = 1e-5
+    e.n_per_length = 400
+    tick_until(e, lambda: e._record.status == "done")
+    assert e._record.result.n_steps == 20000
+
+
+def test_session_destruction_stops_the_worker_threads(explorer_factory, tick_until):
+    before = threading.active_count()
+    e = explorer_factory(preset="al-glass-al", n_per_length=2000)
+    e.start(periodic=False)
+    e.run_compare()
+    tick_until(e, lambda: len(e._record.frames) > 1)
+    assert e.runner.alive and e.compare_runner.alive
+    e._on_session_destroyed(None)
+    assert not e.runner.alive and not e.compare_runner.alive
+    assert threading.active_count() == before
+    e.alpha_rho = 0.4  # after close nothing restarts
+    assert not e.runner.alive
+
+
+def test_library_materials_give_rho0_and_ca(explorer_factory, tick_until):
+    e = explorer_factory(preset="al-glass-al")
+    e.material_projectile = "aluminium"
+    e.material_layer2 = "carbon_epoxy"
+    assert e.reference_density == 2700.0
+    assert e.rho0_layer2 == pytest.approx(1900 / 2700, abs=1e-6)
+    assert e.ca_layer2 == pytest.approx(1.1, abs=1e-6)
+    e.impact_speed = 5.0
+    assert e.ca_layer2 == pytest.approx(1.1 / 4, abs=1e-6)
+    assert e.ca_projectile == pytest.approx(solver.material("aluminium").cauchy(5.0), abs=1e-6)
+    cfg = e.config()
+    assert cfg.layers[1].name == "carbon_epoxy" and cfg.layers[1].ca == pytest.approx(0.275)
+
+
+def test_presets_set_every_control(explorer_factory, tick_until):
+    e = explorer_factory()
+    e.preset = "test-case-gap"
+    cfg = e.config()
+    ref = solver.load_case("test-case-gap")
+    assert (cfg.alpha_rho, cfg.gap, cfg.t_end) == (0.8, 0.1, 0.2)
+    assert [l.rho0 for l in cfg.layers] == [l.rho0 for l in ref.layers]
+
+
+def test_url_query_round_trip_and_refusals(explorer_factory, tick_until):
+    from app import query
+    e = explorer_factory()
+    e.preset = "st-carbon-st"
+    e.alpha_rho = 0.45
+    args = query.encode(e, Explorer.URL_PARAMS)
+    f = explorer_factory()
+    assert f.apply_query({k: [v.encode()] for k, v in args.items()}) == []
+    assert f.config() == e.config()
+    g = explorer_factory()
+    errors = g.apply_query({"alpha_rho": [b"lots"], "gap": [b"9"], "kernel": [b"spline9"],
+                            "evil": [b"__import__('os')"], "n_per_length": [b"800"]})
+    assert len(errors) == 4
+    assert g.alpha_rho == 0.3 and g.gap == 0.0 and g.kernel == "gaussian" and g.n_per_length == 800
+    assert "alpha_rho='lots' refused (not a number)" in g.message
+    assert "unknown URL parameter 'evil'" in g.message
+
+
+def test_csv_exports(explorer_factory, tick_until):
+    e = explorer_factory(preset="test-case", speed=2.0)
+    e.start(periodic=False)
+    tick_until(e, _done(e))
+    gauges = e.gauges_csv().getvalue().splitlines()
+    assert gauges[0] == "t,A,B,C" and len(gauges) == 2002
+    prof = e.profiles_csv().getvalue().splitlines()
+    assert prof[0] == "x,rho,p,u,h,material" and len(prof) == 441
+    assert prof[1].endswith(",gamma") and prof[-1].endswith(",alpha")
+
+
+def test_compare_runs_the_four_paper_cases(explorer_factory, tick_until):
+    e = explorer_factory()
+    e.run_compare()
+    tick_until(e, lambda: e._compare.finished, timeout=60)
+    e.tick()
+    data = e._compare_pipe.data
+    assert list(data) == ["al-glass-al", "al-carbon-al", "st-glass-st", "st-carbon-st"]
+    t, g = data["st-glass-st"]
+    ref = solver.simulate(solver.load_case("st-glass-st"), keep_frames=False)
+    np.testing.assert_array_equal(g, ref.gauges)
+    assert e.compare_status == "4 of 4 runs done"
+
+
+def test_scrubbing_pauses_and_shows_that_frame(explorer_factory, tick_until):
+    e = explorer_factory(preset="test-case", speed=2.0)
+    e.start(periodic=False)
+    tick_until(e, _done(e))
+    e.playing = True
+    e.time = 0.1
+    assert not e.playing
+    assert e._profile_pipe.data["t"] == pytest.approx(0.1)
+    e.restart_playback()
+    assert e.playing and e.time == 0.0
