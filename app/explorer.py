@@ -28,5 +28,5 @@ explorer = Explorer()
 if pn.state.curdoc is not None and pn.state.curdoc.session_context is not None:
     explorer.apply_query(pn.state.session_args)
 
-    explorer.start()
+    explorer.attach()
 explorer.servable(title="sph1d explorer")

@@ -1,13 +1,19 @@
 """Pure functions from solver configs, frames and results to HoloViews objects.
 
-No session state here: the explorer feeds these through Pipe/Buffer streams.
+No session state here. The explorer renders the live figures once with
+HoloViews (``render``) and then streams by writing their Bokeh data sources:
+a HoloViews re-render per frame costs ~200 ms here (measured), a data
+assignment ~2 ms. The compare view, updated once per finished run, stays a
+DynamicMap on a Pipe.
 Dimensions: ``x`` is shared by the three profile plots (so their x axes are
 linked); ``rho``, ``p``, ``u`` are distinct, each with a fixed range per
 configuration (``axis_ranges``) so the axes stay still during a run.
 """
 
 import holoviews as hv
+import holoviews.plotting.bokeh  # noqa: F401  (registers the backend for hv.render)
 import numpy as np
+from bokeh.document import Document
 
 from solver.exact import impact_state
 from solver.export import material_labels
@@ -43,40 +49,73 @@ def axis_ranges(config):
             "t": (0.0, config.t_end)}
 
 
-def profile_data(frame, labels, counts, colors):
-    """Columns for the profile plots, plus the current interface positions
-    (midway between the last particle of one body and the first of the next)."""
-    ends = np.cumsum(counts)[:-1]
-    interfaces = [0.5 * (frame.x[k - 1] + frame.x[k]) for k in ends]
+def profile_columns(frame, labels, colors):
+    """The per-particle columns of a profile figure's data source."""
     labels = np.asarray(labels)
     return {"x": frame.x, "rho": frame.rho, "p": frame.p, "u": frame.u, "h": frame.h,
-            "material": labels, "color": np.array([colors[m] for m in labels]),
-            "t": frame.t, "interfaces": interfaces}
+            "material": labels, "color": np.array([colors[m] for m in labels])}
 
 
-def empty_profile():
+def interface_segments(frame, counts, ylim):
+    """Vertical segments at the current interfaces, midway between the last
+    particle of one body and the first of the next."""
+    ends = np.cumsum(counts)[:-1]
+    x = np.array([0.5 * (frame.x[k - 1] + frame.x[k]) for k in ends])
+    return {"x0": x, "x1": x, "y0": np.full(x.size, ylim[0]), "y1": np.full(x.size, ylim[1])}
+
+
+def _empty_table():
     return {"x": np.zeros(0), "rho": np.zeros(0), "p": np.zeros(0), "u": np.zeros(0),
-            "h": np.zeros(0), "material": np.zeros(0, dtype=str), "color": np.zeros(0, dtype=str),
-            "t": 0.0, "interfaces": []}
+            "h": np.zeros(0), "material": np.zeros(0, dtype=str), "color": np.zeros(0, dtype=str)}
 
 
-def profile_plot(data, quantity, ranges, height=230, width=640):
-    """Particles of one quantity against x, coloured by material, interfaces dashed.
-
-    Colours come as a column (one per particle) rather than a categorical
-    colour map: a map needs its factors up front and breaks on empty data."""
-    table = {k: data[k] for k in ("x", "rho", "p", "u", "h", "material", "color")}
+def profile_element(quantity, ranges, height=230, width=640):
+    """One quantity against x: particles coloured by material (a colour column:
+    a categorical map needs its factors up front), interfaces as dashed segments."""
     dim = hv.Dimension(quantity, label=QUANTITIES[quantity], range=ranges[quantity])
     others = [d for d in ("rho", "p", "u", "h") if d != quantity]
-    points = hv.Scatter(table, X, [dim, "material", "color"] + others).opts(
+    points = hv.Scatter(_empty_table(), X, [dim, "material", "color"] + others).opts(
         color="color", size=3.5, line_color=None, tools=["hover"],
-        hover_tooltips=[("x", "@x{0.0000}"), (quantity, f"@{quantity}{{0.0000}}"), ("material", "@material"),
-                        *[(d, f"@{d}{{0.0000}}") for d in others]],
+        hover_tooltips=[("x", "@x{0.0000}"), (quantity, f"@{quantity}{{0.0000}}"),
+                        ("material", "@material"), *[(d, f"@{d}{{0.0000}}") for d in others]])
+    lines = hv.Segments(([], [], [], [])).opts(
+        color="#555555", line_dash="dashed", line_width=1)
+    return hv.Overlay([points, lines]).opts(
         xlim=ranges["x"], ylim=ranges[quantity], height=height, width=width,
-        title=f"{QUANTITIES[quantity]}   t = {data['t']:.4f}", framewise=True)
-    lines = [hv.VLine(x).opts(color="#555555", line_dash="dashed", line_width=1)
-             for x in data["interfaces"]]
-    return hv.Overlay([points] + lines)
+        title=QUANTITIES[quantity])
+
+
+def gauge_element(names, ranges, height=300, width=640):
+    """Velocity histories u(t) at the Lagrangian gauges, and a playhead line."""
+    curves = [hv.Curve(([], []), hv.Dimension("t", label="t", range=ranges["t"]),
+                       hv.Dimension(g, label="u", range=ranges["u"]), label=f"gauge {g}")
+              .opts(line_width=2, tools=["hover"]) for g in names]
+    playhead = hv.VLine(0.0).opts(color="#999999", line_width=1)
+    return hv.Overlay(curves + [playhead]).opts(
+        xlim=ranges["t"], ylim=ranges["u"], height=height, width=width,
+        legend_position="bottom_right", title="gauge velocities u(t)")
+
+
+def render(element):
+    """The Bokeh figure HoloViews builds for ``element``.
+
+    The HoloViews plot is moved to a private Document: left on the session's
+    document, its session-destroyed hook removes itself while Bokeh iterates
+    those hooks ("Set changed size during iteration" at ``panel serve --warm``)."""
+    plot = hv.renderer("bokeh").get_plot(element)
+    plot.document = Document()  # unregisters the hook from the session's document
+    # HoloViews picks WebGL; for a few thousand points canvas is as fast on a
+    # GPU and ~20x faster where WebGL falls back to software (headless, VMs)
+    plot.state.output_backend = "canvas"
+    return plot.state
+
+
+def source_with(fig, column):
+    """The data source of the renderer of ``fig`` whose data has ``column``."""
+    for r in fig.renderers:
+        if column in getattr(r, "data_source", {}).data:
+            return r.data_source
+    raise KeyError(column)
 
 
 def legend_html(colors):
@@ -85,21 +124,6 @@ def legend_html(colors):
                     f'height:11px;background:{c};margin-right:4px"></span>{m}</span>'
                     for m, c in colors.items())
     return f'<div class="sph1d-legend" style="font-size:13px">{items}</div>'
-
-
-def gauge_plot(data, names, ranges, height=300, width=640):
-    """Velocity histories u(t) at the Lagrangian gauges (one curve each)."""
-    curves = [hv.Curve(data, hv.Dimension("t", label="t", range=ranges["t"]),
-                       hv.Dimension(g, label="u", range=ranges["u"]), label=f"gauge {g}")
-              .opts(line_width=2) for g in names]
-    return hv.Overlay(curves).opts(xlim=ranges["t"], ylim=ranges["u"], height=height, width=width,
-                                   legend_position="bottom_right", title="gauge velocities u(t)",
-                                   tools=["hover"], framewise=True)
-
-
-def cursor(t):
-    """The playhead on the gauge plot."""
-    return hv.VLine(t).opts(color="#999999", line_width=1)
 
 
 def compare_plot(curves, gauge, t_end, u_range, height=230, width=640):

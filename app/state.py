@@ -15,10 +15,10 @@ from functools import partial
 
 import holoviews as hv
 import numpy as np
-import pandas as pd
 import panel as pn
 import param
-from holoviews.streams import Buffer, Pipe, Stream
+from bokeh.models import Span
+from holoviews.streams import Pipe
 
 import solver
 from solver import PRESETS, ConfigError, Layer
@@ -38,7 +38,7 @@ BODY_TITLES = {"projectile": "Projectile", "layer1": "Target layer 1", "layer2":
 REAL_CASES = ["al-glass-al", "al-carbon-al", "st-glass-st", "st-carbon-st"]
 CURRENT = "current settings"
 _MATERIAL_CHOICES = ["custom"] + list(MATERIALS)
-_Cursor = Stream.define("Cursor", t=0.0)
+QUANTITIES = ("rho", "p", "u")
 
 
 def _rho0(default):
@@ -120,13 +120,12 @@ class Explorer(pn.viewable.Viewer):
         self._sent_frames = 0
         self._notified = set()
         self._layout = None
+        self.shown_frame = None
         self._apply_preset(preset)
         self.param.update(**{k: v for k, v in params.items() if k != "preset"})
         cfg = self._safe_config() or solver.load_case(preset)
         self._view_config(cfg)
-        self._profile_pipe = Pipe(data=plots.empty_profile())
-        self._gauge_buffer = Buffer(self._gauge_frame(cfg.gauge_names), length=1_000_000, index=False)
-        self._cursor = _Cursor(t=0.0)
+        self._build_figures(cfg)
         self._compare_pipe = Pipe(data={})
         if self._doc is not None and self._doc.session_context is not None:
             pn.state.on_session_destroyed(self._on_session_destroyed)
@@ -203,15 +202,25 @@ class Explorer(pn.viewable.Viewer):
             pn.state.location.update_query(**query.encode(self, self.URL_PARAMS))
 
     # ----- running --------------------------------------------------------
-    def start(self, periodic=True):
-        """First run of the session (called on page load, not at import)."""
+    def attach(self):
+        """In a server session: tick every TICK_MS; the first tick starts the first run.
+
+        Bokeh's own periodic callback, not Panel's: Panel's waits for the
+        browser's "document ready". No thread starts before a tick, so the
+        ``--warm`` and ``/liveness`` sessions, destroyed at once, start none."""
+        if self._periodic is None and not self._closed:
+            self._periodic = self._doc.add_periodic_callback(self._first_then_tick, TICK_MS)
+
+    def _first_then_tick(self):
+        if not self._started:
+            self.start()
+        self.tick()
+
+    def start(self):
+        """First run of the session."""
         if self._started or self._closed:
             return
         self._started = True
-        if periodic:
-            # Bokeh's own periodic callback: Panel's waits for the browser's
-            # "document ready", which some layouts never send (see NOTES)
-            self._periodic = self._doc.add_periodic_callback(self.tick, TICK_MS)
         self.restart()
 
     def restart(self):
@@ -223,11 +232,14 @@ class Explorer(pn.viewable.Viewer):
         except ConfigError as exc:
             self._fail(f"Settings refused: {exc}")
             return
+        if self._record is not None and self._record.status == "failed":
+            self.message = ""  # the error belonged to the previous settings
         self._record = self.runner.submit(RunRecord(cfg))
         self._view_config(cfg)
+        self._reset_figures(cfg)
         self._sent_frames = 0
         self._frame_index = -1
-        self._gauge_buffer.clear()
+        self.shown_frame = None
         self._ticking = True
         try:
             self.param.time.bounds = (0.0, cfg.t_end)
@@ -244,11 +256,29 @@ class Explorer(pn.viewable.Viewer):
         self._ranges = plots.axis_ranges(cfg)
         self._labels = material_labels(cfg, np.repeat(np.arange(len(cfg.bodies)), cfg.body_counts()))
 
-    @staticmethod
-    def _gauge_frame(names, t=(), u=None):
-        u = np.zeros((0, len(names))) if u is None else u
-        return pd.DataFrame({"t": np.asarray(t, dtype=float),
-                             **{g: u[:, k] for k, g in enumerate(names)}})
+    def _build_figures(self, cfg):
+        """Render the live figures once; runs only rewrite their data and ranges."""
+        self.figures = {q: plots.render(plots.profile_element(q, self._ranges)) for q in QUANTITIES}
+        for q in ("p", "u"):
+            self.figures[q].x_range = self.figures["rho"].x_range  # linked x axes
+        self._profile_src = {q: plots.source_with(f, "color") for q, f in self.figures.items()}
+        self._iface_src = {q: plots.source_with(f, "x0") for q, f in self.figures.items()}
+        self.gauge_figure = plots.render(plots.gauge_element(cfg.gauge_names, self._ranges))
+        self._gauge_src = {g: plots.source_with(self.gauge_figure, g) for g in cfg.gauge_names}
+        self._playhead = self.gauge_figure.select_one({"type": Span})
+        self._reset_figures(cfg)
+
+    def _reset_figures(self, cfg):
+        r = self._ranges
+        for q, fig in self.figures.items():
+            fig.y_range.start, fig.y_range.end = r[q]
+            fig.title.text = plots.QUANTITIES[q]
+        self.figures["rho"].x_range.start, self.figures["rho"].x_range.end = r["x"]
+        self.gauge_figure.x_range.start, self.gauge_figure.x_range.end = r["t"]
+        self.gauge_figure.y_range.start, self.gauge_figure.y_range.end = r["u"]
+        for g, src in self._gauge_src.items():
+            src.data = {"t": np.zeros(0), g: np.zeros(0)}
+        self._playhead.location = 0.0
 
     def tick(self):
         """Periodic callback: stream what the worker produced since the last tick."""
@@ -270,9 +300,10 @@ class Explorer(pn.viewable.Viewer):
         cfg = rec.config
         if n > self._sent_frames:
             new = frames[self._sent_frames:n]
-            self._gauge_buffer.send(self._gauge_frame(
-                cfg.gauge_names, np.concatenate([f.gauge_t for f in new]),
-                np.concatenate([f.gauge_u for f in new])))
+            t = np.concatenate([f.gauge_t for f in new])
+            u = np.concatenate([f.gauge_u for f in new])
+            for k, g in enumerate(cfg.gauge_names):
+                self._gauge_src[g].stream({"t": t, g: u[:, k]})  # only the new rows travel
             self._sent_frames = n
         if n:
             newest = frames[n - 1].t
@@ -284,6 +315,8 @@ class Explorer(pn.viewable.Viewer):
             self._show(rec, self.time)
         self.progress = int(round(100 * rec.progress))
         self.status = self._status_text(rec)
+        if rec.status == "done" and self._compare is None:
+            self.run_compare()  # the compare view fills in once the first run is on screen
         if rec.status == "failed" and rec.run_id not in self._notified:
             self._notified.add(rec.run_id)
             self._fail(rec.error)
@@ -327,8 +360,14 @@ class Explorer(pn.viewable.Viewer):
             return
         self._frame_index = k
         f = frames[k]
-        self._profile_pipe.send(plots.profile_data(f, self._labels, rec.config.body_counts(), self._colors))
-        self._cursor.event(t=f.t)
+        columns = plots.profile_columns(f, self._labels, self._colors)
+        counts = rec.config.body_counts()
+        for q, fig in self.figures.items():
+            self._profile_src[q].data = columns
+            self._iface_src[q].data = plots.interface_segments(f, counts, self._ranges[q])
+            fig.title.text = f"{plots.QUANTITIES[q]}   t = {f.t:.4f}"
+        self._playhead.location = f.t
+        self.shown_frame = f
 
     def restart_playback(self, *_):
         self._set_time(0.0)
@@ -389,28 +428,24 @@ class Explorer(pn.viewable.Viewer):
         k = max(self._frame_index, 0)
         return io.StringIO(profiles_csv(rec.frames[k], self._labels))
 
-    def close(self):
+    def close(self, remove_callback=True):
         """Stop this session's threads and callback (idempotent)."""
         self._closed = True
-        if self._periodic is not None:
+        if self._periodic is not None and remove_callback:
             try:
                 self._doc.remove_periodic_callback(self._periodic)
             except ValueError:  # already removed with the session
                 pass
-            self._periodic = None
+        self._periodic = None
         self.runner.close()
         self.compare_runner.close()
 
     def _on_session_destroyed(self, session_context):
-        self.close()
+        # the document drops its callbacks itself; removing one here, while it
+        # iterates them, fails with "Set changed size during iteration"
+        self.close(remove_callback=False)
 
     # ----- views ---------------------------------------------------------------
-    def _profile_view(self, quantity, data):
-        return plots.profile_plot(data, quantity, self._ranges)
-
-    def _gauge_view(self, data):
-        return plots.gauge_plot(data, self._shown_config.gauge_names, self._ranges)
-
     def _compare_view(self, gauge, data):
         u = (-0.6, 0.6)
         t_end = max([r[0][-1] for r in data.values()], default=0.75)
@@ -423,13 +458,7 @@ class Explorer(pn.viewable.Viewer):
             self._layout = build_layout(self)
         return self._layout
 
-    def plots(self):
-        """The HoloViews objects of the explorer tab (profiles, gauges) and the compare tab."""
-        profiles = [hv.DynamicMap(partial(self._profile_view, q), streams=[self._profile_pipe])
-                    for q in ("rho", "p", "u")]
-        gauges = (hv.DynamicMap(self._gauge_view, streams=[self._gauge_buffer]) *
-                  hv.DynamicMap(plots.cursor, streams=[self._cursor])).opts(
-            hv.opts.Overlay(width=640, height=300))
-        compare = [hv.DynamicMap(partial(self._compare_view, g), streams=[self._compare_pipe])
-                   for g in "ABC"]
-        return profiles, gauges, compare
+    def compare_plots(self):
+        """The compare view: one DynamicMap per gauge, fed by the compare Pipe."""
+        return [hv.DynamicMap(partial(self._compare_view, g), streams=[self._compare_pipe])
+                for g in "ABC"]

@@ -2,6 +2,7 @@
 
 import panel as pn
 import param
+from bokeh.layouts import gridplot
 
 from solver import DESCRIPTIONS
 from solver.materials import MATERIALS
@@ -104,14 +105,16 @@ def playback(explorer):
 def build_layout(explorer):
     """Page: playback bar on top, then controls | profiles | gauges and compare.
 
-    The profile Layout (a Bokeh GridPlot) sits directly in the top Row: nested
+    The profile grid (a Bokeh GridPlot) sits directly in the top Row: nested
     in a Column inside a Row, its figures never finish their layout with
     Panel 1.9 / Bokeh 3.9, the browser never reports the document ready and
     Panel then drops every update (found by bisection; see NOTES).
     """
-    (rho, p, u), gauges, compare = explorer.plots()
-    profiles = pn.pane.HoloViews((rho + p + u).cols(1), linked_axes=True, css_classes=["sph1d-profiles"])
-    gauge_pane = pn.pane.HoloViews(gauges, css_classes=["sph1d-gauges"])
+    figs = explorer.figures
+    profiles = pn.pane.Bokeh(gridplot([[figs["rho"]], [figs["p"]], [figs["u"]]], toolbar_location="right"),
+                             css_classes=["sph1d-profiles"])
+    gauge_pane = pn.pane.Bokeh(explorer.gauge_figure, css_classes=["sph1d-gauges"])
+    compare = explorer.compare_plots()
     pick = pn.widgets.CheckBoxGroup.from_param(explorer.param.compare_cases, inline=True, width=620)
     go = pn.widgets.Button(name="compare", button_type="primary", width=120)
     go.on_click(explorer.run_compare)
@@ -121,5 +124,7 @@ def build_layout(explorer):
         pick, pn.Row(go, pn.pane.Str(explorer.param.compare_status, width=500)),
         *[pn.pane.HoloViews(c, css_classes=[f"sph1d-compare-{g}"]) for c, g in zip(compare, "ABC")])
     legend = pn.pane.HTML(explorer.param.legend, margin=(0, 10))
-    return pn.Column(playback(explorer), legend,
+    alert = pn.pane.Alert(explorer.param.message, alert_type="warning", width=1300,
+                          visible=pn.bind(bool, explorer.param.message), css_classes=["sph1d-message"])
+    return pn.Column(playback(explorer), alert, legend,
                      pn.Row(controls(explorer), profiles, pn.Column(gauge_pane, compare_block)))

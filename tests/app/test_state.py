@@ -16,55 +16,58 @@ def _done(e):
 
 def test_first_run_streams_frames_into_the_plots(explorer_factory, tick_until):
     e = explorer_factory(preset="test-case", speed=2.0)
-    e.start(periodic=False)
+    e.start()
     tick_until(e, _done(e))
     rec = e._record
     assert rec.status == "done"
-    data = e._profile_pipe.data
-    assert len(data["x"]) == 440 and data["t"] == pytest.approx(0.2)
-    assert e._gauge_buffer.data.shape == (2001, 4)
+    data = e._profile_src["p"].data
+    assert len(data["x"]) == 440 and e.shown_frame.t == pytest.approx(0.2)
+    assert len(e._gauge_src["A"].data["t"]) == 2001
     ref = solver.simulate(e.config())
     np.testing.assert_array_equal(data["p"], ref.final.p)
-    np.testing.assert_array_equal(e._gauge_buffer.data["B"].to_numpy(), ref.gauge("B"))
+    np.testing.assert_array_equal(e._gauge_src["B"].data["B"], ref.gauge("B"))
+    assert e.figures["p"].title.text.endswith("t = 0.2000")
+    assert e._playhead.location == pytest.approx(0.2)
     assert e.progress == 100 and e.status.startswith("done: 440 particles")
 
 
 def test_changing_a_parameter_starts_a_new_run(explorer_factory, tick_until):
     e = explorer_factory(preset="test-case", speed=2.0)
-    e.start(periodic=False)
+    e.start()
     tick_until(e, _done(e))
     first = e._record
     e.alpha_rho = 0.55
     assert e._record is not first and e._record.config.alpha_rho == 0.55
     tick_until(e, _done(e))
     ref = solver.simulate(dataclasses.replace(first.config, alpha_rho=0.55))
-    np.testing.assert_array_equal(e._profile_pipe.data["rho"], ref.final.rho)
+    np.testing.assert_array_equal(e._profile_src["rho"].data["rho"], ref.final.rho)
+    assert len(e._gauge_src["C"].data["t"]) == 2001  # the old run's history was cleared
 
 
 def test_change_during_a_run_cancels_it_and_drops_its_frames(explorer_factory, tick_until):
     e = explorer_factory(preset="al-glass-al", n_per_length=2000, speed=2.0)
-    e.start(periodic=False)
+    e.start()
     old = e._record
     tick_until(e, lambda: len(old.frames) >= 3)
-    sent = []
-    original = e._profile_pipe.send
-    e._profile_pipe.send = lambda data: (sent.append(data), original(data))
     e.alpha_rho = 0.6
     new = e._record
-    tick_until(e, lambda: old.finished, timeout=10)
+    shown = []
+    tick_until(e, lambda: shown.append(e.shown_frame) or old.finished, timeout=10)
     assert old.status == "cancelled"
     assert old.frames[-1].t < old.config.t_end
     n_old = len(old.frames)
-    tick_until(e, lambda: len(new.frames) >= 5)
+    tick_until(e, lambda: shown.append(e.shown_frame) or len(new.frames) >= 5)
     assert len(old.frames) == n_old  # the cancelled worker stopped producing
-    new_x = {id(f.x) for f in new.frames}
-    assert sent and all(id(d["x"]) in new_x for d in sent)  # only the new run reached the plots
+    new_ids = {id(f) for f in new.frames}
+    after = [f for f in shown if f is not None and f.t > 0]
+    assert after and all(id(f) in new_ids for f in after)  # only the new run reached the plots
+    assert all(f.t > 0 or id(f) in new_ids for f in shown if f is not None)
     e.close()
 
 
 def test_unstable_configuration_reports_and_the_app_recovers(explorer_factory, tick_until):
     e = explorer_factory(preset="test-case", speed=2.0)
-    e.start(periodic=False)
+    e.start()
     e.param.update(n_per_length=2000, dt=1e-3)
     tick_until(e, lambda: e._record.status == "failed")
     e.tick()
@@ -79,7 +82,7 @@ def test_unstable_configuration_reports_and_the_app_recovers(explorer_factory, t
 def test_session_destruction_stops_the_worker_threads(explorer_factory, tick_until):
     before = threading.active_count()
     e = explorer_factory(preset="al-glass-al", n_per_length=2000)
-    e.start(periodic=False)
+    e.start()
     e.run_compare()
     tick_until(e, lambda: len(e._record.frames) > 1)
     assert e.runner.alive and e.compare_runner.alive
@@ -133,7 +136,7 @@ def test_url_query_round_trip_and_refusals(explorer_factory, tick_until):
 
 def test_csv_exports(explorer_factory, tick_until):
     e = explorer_factory(preset="test-case", speed=2.0)
-    e.start(periodic=False)
+    e.start()
     tick_until(e, _done(e))
     gauges = e.gauges_csv().getvalue().splitlines()
     assert gauges[0] == "t,A,B,C" and len(gauges) == 2002
@@ -157,11 +160,12 @@ def test_compare_runs_the_four_paper_cases(explorer_factory, tick_until):
 
 def test_scrubbing_pauses_and_shows_that_frame(explorer_factory, tick_until):
     e = explorer_factory(preset="test-case", speed=2.0)
-    e.start(periodic=False)
+    e.start()
     tick_until(e, _done(e))
     e.playing = True
     e.time = 0.1
     assert not e.playing
-    assert e._profile_pipe.data["t"] == pytest.approx(0.1)
+    assert e.shown_frame.t == pytest.approx(0.1)
+    assert e._profile_src["u"].data["u"] is not None
     e.restart_playback()
     assert e.playing and e.time == 0.0

@@ -1,0 +1,93 @@
+"""The served explorer in a real browser: data really changes in the page's Bokeh models."""
+
+import re
+from pathlib import Path
+
+import pytest
+
+pytestmark = pytest.mark.browser
+
+SCREENSHOT = Path(__file__).resolve().parents[2] / "docs" / "screenshot.png"
+
+CDS = """(cols) => { for (const m of Bokeh.documents[0].all_models) {
+  if (m.type === 'ColumnDataSource' && cols.every(c => c in m.data)) {
+    return Object.fromEntries(cols.map(c => [c, Array.from(m.data[c])])); } } return null; }"""
+TITLES = """() => Array.from(Bokeh.documents[0].all_models).filter(m => m.type === 'Title').map(m => m.text)"""
+SLIDER = """(title) => { for (const m of Bokeh.documents[0].all_models) {
+  if (m.title === title && 'value' in m) return m.value; } return null; }"""
+
+
+def wait_for(page, predicate, timeout=30.0, step=0.1):
+    import time
+    end = time.time() + timeout
+    while time.time() < end:
+        value = predicate()
+        if value:
+            return value
+        page.wait_for_timeout(step * 1000)
+    raise AssertionError("condition not reached in the page")
+
+
+def open_page(page, url):
+    page.goto(url)
+    page.wait_for_function("() => window.Bokeh && Bokeh.documents.length > 0", timeout=30000)
+
+
+def profile(page):
+    return page.evaluate(CDS, ["x", "p", "material"])
+
+
+def at_end(page, t_text):
+    return any(t_text in t for t in page.evaluate(TITLES) if t.startswith("pressure"))
+
+
+def test_page_loads_runs_and_fills_the_gauge_plot(page, server):
+    open_page(page, f"{server}/explorer")
+    # the default preset (al-glass-al, t_end = 0.75, dt = 1e-4) starts at once
+    gauges = wait_for(page, lambda: (lambda d: d if d and len(d["A"]) >= 7501 else None)(
+        page.evaluate(CDS, ["t", "A"])))
+    assert gauges["t"][-1] == pytest.approx(0.75)
+    assert max(gauges["A"]) == pytest.approx(0.085, abs=0.01)  # the shock lifts gauge A to ~0.085
+    d = wait_for(page, lambda: profile(page))
+    assert len(d["x"]) == 440
+    assert set(d["material"]) == {"aluminium", "glass_epoxy"}
+    wait_for(page, lambda: at_end(page, "t = 0.7500"), timeout=20)
+    assert page.errors == [], page.errors
+    assert page.blocked == [], page.blocked
+    SCREENSHOT.parent.mkdir(exist_ok=True)
+    page.screenshot(path=str(SCREENSHOT))
+    assert SCREENSHOT.stat().st_size > 50_000
+
+
+def test_alpha_rho_slider_changes_the_plotted_data(page, server):
+    open_page(page, f"{server}/explorer?preset=test-case")
+    wait_for(page, lambda: at_end(page, "t = 0.2000"))
+    before = profile(page)
+    handle = page.locator(".bk-input-group", has_text="alpha_rho").locator(".noUi-handle").first
+    handle.click()
+    for _ in range(5):
+        handle.press("ArrowRight")
+    wait_for(page, lambda: "alpha_rho=0.35" in page.url)
+    assert page.evaluate(SLIDER, "alpha_rho") == pytest.approx(0.35)
+    wait_for(page, lambda: at_end(page, "t = 0.2000") and profile(page)["p"] != before["p"])
+    after = profile(page)
+    diff = max(abs(a - b) for a, b in zip(after["p"], before["p"]))
+    assert diff > 1e-3  # a different run, not a redraw
+    assert page.errors == [], page.errors
+
+
+def test_shared_url_restores_the_same_settings(page, server):
+    open_page(page, f"{server}/explorer?preset=st-glass-st&alpha_rho=0.55&gap=0.05&n_per_length=600")
+    wait_for(page, lambda: page.evaluate(SLIDER, "alpha_rho") == pytest.approx(0.55))
+    assert page.evaluate(SLIDER, "gap") == pytest.approx(0.05)
+    # the server ran that configuration: 0.5*600 + 3*0.2*600 = 660 particles
+    d = wait_for(page, lambda: (lambda p: p if p and len(p["x"]) == 660 else None)(profile(page)))
+    assert set(d["material"]) == {"steel", "glass_epoxy"}
+    assert re.search(r"preset=st-glass-st", page.url) and "alpha_rho=0.55" in page.url
+
+
+def test_bad_url_values_are_refused_with_a_message(page, server):
+    open_page(page, f"{server}/explorer?alpha_rho=banana&gap=-3&preset=test-case")
+    wait_for(page, lambda: page.locator("text=refused").count() > 0, timeout=20)
+    assert page.evaluate(SLIDER, "alpha_rho") == pytest.approx(0.3)
+    assert page.evaluate(SLIDER, "gap") == pytest.approx(0.0)
