@@ -3,8 +3,8 @@
 No session state here. The explorer renders the live figures once with
 HoloViews (``render``) and then streams by writing their Bokeh data sources:
 a HoloViews re-render per frame costs ~200 ms here (measured), a data
-assignment ~2 ms. The compare view, updated once per finished run, stays a
-DynamicMap on a Pipe.
+assignment ~2 ms. The compare figures, updated once per finished run, are
+rendered anew each time.
 Dimensions: ``x`` is shared by the three profile plots (so their x axes are
 linked); ``rho``, ``p``, ``u`` are distinct, each with a fixed range per
 configuration (``axis_ranges``) so the axes stay still during a run.

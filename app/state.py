@@ -11,14 +11,11 @@ waits for the browser, and frames of a cancelled run are never read.
 import io
 import logging
 import time
-from functools import partial
 
-import holoviews as hv
 import numpy as np
 import panel as pn
 import param
 from bokeh.models import Span
-from holoviews.streams import Pipe
 
 import solver
 from solver import PRESETS, ConfigError, Layer
@@ -126,7 +123,9 @@ class Explorer(pn.viewable.Viewer):
         cfg = self._safe_config() or solver.load_case(preset)
         self._view_config(cfg)
         self._build_figures(cfg)
-        self._compare_pipe = Pipe(data={})
+        self.compare_data = {}
+        self.compare_panes = [pn.pane.Bokeh(self._compare_figure(g), css_classes=[f"sph1d-compare-{g}"])
+                              for g in "ABC"]
         if self._doc is not None and self._doc.session_context is not None:
             pn.state.on_session_destroyed(self._on_session_destroyed)
 
@@ -396,7 +395,11 @@ class Explorer(pn.viewable.Viewer):
         done = len(job.results) + len(job.errors)
         if done != self._compare_sent:
             self._compare_sent = done
-            self._compare_pipe.send({label: (r.t, r.gauges) for label, r in job.results.items()})
+            self.compare_data = {label: (r.t, r.gauges) for label, r in job.results.items()}
+            # a new figure per update: a HoloViews overlay that grows curves in
+            # place leaves the browser without views for the new legend items
+            for g, pane in zip("ABC", self.compare_panes):
+                pane.object = self._compare_figure(g)
             self.compare_status = f"{done} of {len(job.configs)} runs done" + (
                 "; " + "; ".join(f"{k}: {v}" for k, v in job.errors.items()) if job.errors else "")
 
@@ -446,11 +449,12 @@ class Explorer(pn.viewable.Viewer):
         self.close(remove_callback=False)
 
     # ----- views ---------------------------------------------------------------
-    def _compare_view(self, gauge, data):
-        u = (-0.6, 0.6)
-        t_end = max([r[0][-1] for r in data.values()], default=0.75)
+    def _compare_figure(self, gauge):
+        data = self.compare_data
+        t_end = max([t[-1] for t, _ in data.values()], default=0.75)
         k = "ABC".index(gauge)
-        return plots.compare_plot({lab: (t, g[:, k]) for lab, (t, g) in data.items()}, gauge, t_end, u)
+        curves = {lab: (t, g[:, k]) for lab, (t, g) in data.items() if g.shape[1] > k}
+        return plots.render(plots.compare_plot(curves, gauge, t_end, (-0.6, 0.6)))
 
     def __panel__(self):
         if self._layout is None:
@@ -458,7 +462,4 @@ class Explorer(pn.viewable.Viewer):
             self._layout = build_layout(self)
         return self._layout
 
-    def compare_plots(self):
-        """The compare view: one DynamicMap per gauge, fed by the compare Pipe."""
-        return [hv.DynamicMap(partial(self._compare_view, g), streams=[self._compare_pipe])
-                for g in "ABC"]
+

@@ -114,7 +114,6 @@ def build_layout(explorer):
     profiles = pn.pane.Bokeh(gridplot([[figs["rho"]], [figs["p"]], [figs["u"]]], toolbar_location="right"),
                              css_classes=["sph1d-profiles"])
     gauge_pane = pn.pane.Bokeh(explorer.gauge_figure, css_classes=["sph1d-gauges"])
-    compare = explorer.compare_plots()
     pick = pn.widgets.CheckBoxGroup.from_param(explorer.param.compare_cases, inline=True, width=620)
     go = pn.widgets.Button(name="compare", button_type="primary", width=120)
     go.on_click(explorer.run_compare)
@@ -122,7 +121,7 @@ def build_layout(explorer):
         pn.pane.Markdown("### Compare configurations\nGauge histories of several configurations, "
                          "computed in the background (the paper's Figs. 6-8 by default).", width=640),
         pick, pn.Row(go, pn.pane.Str(explorer.param.compare_status, width=500)),
-        *[pn.pane.HoloViews(c, css_classes=[f"sph1d-compare-{g}"]) for c, g in zip(compare, "ABC")])
+        *explorer.compare_panes)
     legend = pn.pane.HTML(explorer.param.legend, margin=(0, 10))
     alert = pn.pane.Alert(explorer.param.message, alert_type="warning", width=1300,
                           visible=pn.bind(bool, explorer.param.message), css_classes=["sph1d-message"])

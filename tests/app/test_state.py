@@ -150,12 +150,13 @@ def test_compare_runs_the_four_paper_cases(explorer_factory, tick_until):
     e.run_compare()
     tick_until(e, lambda: e._compare.finished, timeout=60)
     e.tick()
-    data = e._compare_pipe.data
+    data = e.compare_data
     assert list(data) == ["al-glass-al", "al-carbon-al", "st-glass-st", "st-carbon-st"]
     t, g = data["st-glass-st"]
     ref = solver.simulate(solver.load_case("st-glass-st"), keep_frames=False)
     np.testing.assert_array_equal(g, ref.gauges)
     assert e.compare_status == "4 of 4 runs done"
+    assert len(e.compare_panes[1].object.renderers) == 4  # one curve per case at gauge B
 
 
 def test_scrubbing_pauses_and_shows_that_frame(explorer_factory, tick_until):
