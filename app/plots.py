@@ -14,6 +14,7 @@ import holoviews as hv
 import holoviews.plotting.bokeh  # noqa: F401  (registers the backend for hv.render)
 import numpy as np
 from bokeh.document import Document
+from bokeh.models import CDSView
 
 from solver.exact import impact_state
 from solver.export import material_labels
@@ -56,15 +57,15 @@ def profile_columns(frame, labels, colors):
             "material": labels, "color": np.array([colors[m] for m in labels])}
 
 
-def interface_segments(frame, counts, ylim):
+def interface_segments(frame, counts):
     """Vertical segments at the current interfaces, midway between the last
-    particle of one body and the first of the next."""
+    particle of one body and the first of the next; tall enough for any axis."""
     ends = np.cumsum(counts)[:-1]
     x = np.array([0.5 * (frame.x[k - 1] + frame.x[k]) for k in ends])
-    return {"x0": x, "x1": x, "y0": np.full(x.size, ylim[0]), "y1": np.full(x.size, ylim[1])}
+    return {"x0": x, "x1": x, "y0": np.full(x.size, -1e6), "y1": np.full(x.size, 1e6)}
 
 
-def _empty_table():
+def empty_columns():
     return {"x": np.zeros(0), "rho": np.zeros(0), "p": np.zeros(0), "u": np.zeros(0),
             "h": np.zeros(0), "material": np.zeros(0, dtype=str), "color": np.zeros(0, dtype=str)}
 
@@ -74,7 +75,7 @@ def profile_element(quantity, ranges, height=230, width=640):
     a categorical map needs its factors up front), interfaces as dashed segments."""
     dim = hv.Dimension(quantity, label=QUANTITIES[quantity], range=ranges[quantity])
     others = [d for d in ("rho", "p", "u", "h") if d != quantity]
-    points = hv.Scatter(_empty_table(), X, [dim, "material", "color"] + others).opts(
+    points = hv.Scatter(empty_columns(), X, [dim, "material", "color"] + others).opts(
         color="color", size=3.5, line_color=None, tools=["hover"],
         hover_tooltips=[("x", "@x{0.0000}"), (quantity, f"@{quantity}{{0.0000}}"),
                         ("material", "@material"), *[(d, f"@{d}{{0.0000}}") for d in others]])
@@ -115,6 +116,16 @@ def source_with(fig, column):
     for r in fig.renderers:
         if column in getattr(r, "data_source", {}).data:
             return r.data_source
+    raise KeyError(column)
+
+
+def share_source(fig, column, source):
+    """Point the renderer of ``fig`` that draws ``column`` at ``source``."""
+    for r in fig.renderers:
+        if column in getattr(r, "data_source", {}).data:
+            r.data_source = source
+            r.view = CDSView()
+            return
     raise KeyError(column)
 
 

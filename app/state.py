@@ -15,7 +15,7 @@ import time
 import numpy as np
 import panel as pn
 import param
-from bokeh.models import Span
+from bokeh.models import ColumnDataSource, Span
 
 import solver
 from solver import PRESETS, ConfigError, Layer
@@ -90,6 +90,7 @@ class Explorer(pn.viewable.Viewer):
     compare_cases = param.ListSelector(default=list(REAL_CASES), objects=list(PRESETS) + [CURRENT])
     compare_status = param.String("")
     legend = param.String("")
+    shown_time = param.String("t = 0.0000", doc="time of the frame on screen")
 
     CONFIG_PARAMS = ("impact_speed", "reference_density",
                      *(f"{k}_{b}" for b in BODIES for k in ("material", "rho0", "ca")),
@@ -260,8 +261,13 @@ class Explorer(pn.viewable.Viewer):
         self.figures = {q: plots.render(plots.profile_element(q, self._ranges)) for q in QUANTITIES}
         for q in ("p", "u"):
             self.figures[q].x_range = self.figures["rho"].x_range  # linked x axes
-        self._profile_src = {q: plots.source_with(f, "color") for q, f in self.figures.items()}
-        self._iface_src = {q: plots.source_with(f, "x0") for q, f in self.figures.items()}
+        # one data source for the particles and one for the interfaces, shared by
+        # the three figures: one message per frame instead of six
+        self.particles = ColumnDataSource(plots.empty_columns())
+        self.interfaces = ColumnDataSource({"x0": [], "x1": [], "y0": [], "y1": []})
+        for fig in self.figures.values():
+            plots.share_source(fig, "color", self.particles)
+            plots.share_source(fig, "x0", self.interfaces)
         self.gauge_figure = plots.render(plots.gauge_element(cfg.gauge_names, self._ranges))
         self._gauge_src = {g: plots.source_with(self.gauge_figure, g) for g in cfg.gauge_names}
         self._playhead = self.gauge_figure.select_one({"type": Span})
@@ -271,7 +277,6 @@ class Explorer(pn.viewable.Viewer):
         r = self._ranges
         for q, fig in self.figures.items():
             fig.y_range.start, fig.y_range.end = r[q]
-            fig.title.text = plots.QUANTITIES[q]
         self.figures["rho"].x_range.start, self.figures["rho"].x_range.end = r["x"]
         self.gauge_figure.x_range.start, self.gauge_figure.x_range.end = r["t"]
         self.gauge_figure.y_range.start, self.gauge_figure.y_range.end = r["u"]
@@ -284,11 +289,17 @@ class Explorer(pn.viewable.Viewer):
         now = time.perf_counter()
         wall = 0.0 if self._last_tick is None else min(now - self._last_tick, 0.25)
         self._last_tick = now
+        doc = self._doc
+        if doc is not None:
+            doc.hold("combine")  # one message per tick: the browser renders once
         try:
             self._tick_run(wall)
             self._tick_compare()
         except Exception:  # never let a display bug kill the session's callback
             log.exception("tick failed")
+        finally:
+            if doc is not None:
+                doc.unhold()
 
     def _tick_run(self, wall):
         rec = self._record
@@ -359,13 +370,10 @@ class Explorer(pn.viewable.Viewer):
             return
         self._frame_index = k
         f = frames[k]
-        columns = plots.profile_columns(f, self._labels, self._colors)
-        counts = rec.config.body_counts()
-        for q, fig in self.figures.items():
-            self._profile_src[q].data = columns
-            self._iface_src[q].data = plots.interface_segments(f, counts, self._ranges[q])
-            fig.title.text = f"{plots.QUANTITIES[q]}   t = {f.t:.4f}"
+        self.particles.data = plots.profile_columns(f, self._labels, self._colors)
+        self.interfaces.data = plots.interface_segments(f, rec.config.body_counts())
         self._playhead.location = f.t
+        self.shown_time = f"t = {f.t:.4f}"
         self.shown_frame = f
 
     def restart_playback(self, *_):

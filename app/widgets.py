@@ -99,7 +99,9 @@ def playback(explorer):
                                                  bar_color="primary")
     status = pn.pane.Str(explorer.param.status, styles={"font-size": "12px"}, width=520,
                          css_classes=["sph1d-status"])
-    return pn.Row(play, again, speed, scrub, progress, status)
+    shown = pn.pane.Str(explorer.param.shown_time, styles={"font-size": "14px", "font-weight": "bold"},
+                        width=110, css_classes=["sph1d-time"])
+    return pn.Row(play, again, speed, scrub, shown, progress, status)
 
 
 def build_layout(explorer):

@@ -27,7 +27,7 @@ HOOK = """() => {
   const check = () => { if (window.__gauge_done === null && gauge.data.t.length >= 7501) window.__gauge_done = performance.now(); };
   gauge.change.connect(check); gauge.streaming.connect(check); check();
   return true; }"""
-TITLE_AT = """(t) => Array.from(Bokeh.documents[0].all_models).some(m => m.type === 'Title' && m.text.startsWith('pressure') && m.text.includes(t))"""
+TITLE_AT = """(t) => Array.from(Bokeh.documents[0].all_models).some(m => m.type === 'panel.models.markup.HTML' && String(m.text).includes(t))"""
 
 
 def main():

@@ -20,13 +20,14 @@ def test_first_run_streams_frames_into_the_plots(explorer_factory, tick_until):
     tick_until(e, _done(e))
     rec = e._record
     assert rec.status == "done"
-    data = e._profile_src["p"].data
+    data = e.particles.data
     assert len(data["x"]) == 440 and e.shown_frame.t == pytest.approx(0.2)
     assert len(e._gauge_src["A"].data["t"]) == 2001
     ref = solver.simulate(e.config())
     np.testing.assert_array_equal(data["p"], ref.final.p)
     np.testing.assert_array_equal(e._gauge_src["B"].data["B"], ref.gauge("B"))
-    assert e.figures["p"].title.text.endswith("t = 0.2000")
+    assert e.shown_time == "t = 0.2000"
+    assert len(e.interfaces.data["x0"]) == 3
     assert e._playhead.location == pytest.approx(0.2)
     assert e.progress == 100 and e.status.startswith("done: 440 particles")
 
@@ -40,7 +41,7 @@ def test_changing_a_parameter_starts_a_new_run(explorer_factory, tick_until):
     assert e._record is not first and e._record.config.alpha_rho == 0.55
     tick_until(e, _done(e))
     ref = solver.simulate(dataclasses.replace(first.config, alpha_rho=0.55))
-    np.testing.assert_array_equal(e._profile_src["rho"].data["rho"], ref.final.rho)
+    np.testing.assert_array_equal(e.particles.data["rho"], ref.final.rho)
     assert len(e._gauge_src["C"].data["t"]) == 2001  # the old run's history was cleared
 
 
@@ -167,6 +168,6 @@ def test_scrubbing_pauses_and_shows_that_frame(explorer_factory, tick_until):
     e.time = 0.1
     assert not e.playing
     assert e.shown_frame.t == pytest.approx(0.1)
-    assert e._profile_src["u"].data["u"] is not None
+    assert e.particles.data["u"] is not None
     e.restart_playback()
     assert e.playing and e.time == 0.0

@@ -12,7 +12,6 @@ SCREENSHOT = Path(__file__).resolve().parents[2] / "docs" / "screenshot.png"
 CDS = """(cols) => { for (const m of Bokeh.documents[0].all_models) {
   if (m.type === 'ColumnDataSource' && cols.every(c => c in m.data)) {
     return Object.fromEntries(cols.map(c => [c, Array.from(m.data[c])])); } } return null; }"""
-TITLES = """() => Array.from(Bokeh.documents[0].all_models).filter(m => m.type === 'Title').map(m => m.text)"""
 SLIDER = """(title) => { for (const m of Bokeh.documents[0].all_models) {
   if (m.title === title && 'value' in m) return m.value; } return null; }"""
 
@@ -38,7 +37,7 @@ def profile(page):
 
 
 def at_end(page, t_text):
-    return any(t_text in t for t in page.evaluate(TITLES) if t.startswith("pressure"))
+    return page.locator(".sph1d-time", has_text=t_text).count() > 0
 
 
 def test_page_loads_runs_and_fills_the_gauge_plot(page, server):
