@@ -325,8 +325,8 @@ class Explorer(pn.viewable.Viewer):
             self._show(rec, self.time)
         self.progress = int(round(100 * rec.progress))
         self.status = self._status_text(rec)
-        if rec.status == "done" and self._compare is None:
-            self.run_compare()  # the compare view fills in once the first run is on screen
+        if rec.status == "done" and not self.playing and self._compare is None:
+            self.run_compare()  # once the first run has played, not competing with it
         if rec.status == "failed" and rec.run_id not in self._notified:
             self._notified.add(rec.run_id)
             self._fail(rec.error)

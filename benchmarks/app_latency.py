@@ -69,6 +69,26 @@ def main():
                 lat.append(page.evaluate(f"() => window.__frames[{n}]") - t0)
             print(f"slider release -> first new frame in page   : median {statistics.median(lat):5.0f} ms, "
                   f"max {max(lat):5.0f} ms over {len(lat)} moves (target < 200)")
+
+            # steady state: replay the finished run (nothing else computing)
+            page.wait_for_function(TITLE_AT, arg="t = 0.7500", timeout=60000)
+            page.wait_for_timeout(1000)
+            n = page.evaluate("() => window.__frames.length")
+            page.get_by_role("button", name="⟲ restart").click()
+            page.wait_for_function(f"() => window.__frames.length > {n} + 5", timeout=30000)
+            page.wait_for_function(TITLE_AT, arg="t = 0.7500", timeout=60000)
+            frames = page.evaluate(f"() => window.__frames.slice({n})")
+            span = (frames[-1] - frames[0]) / 1000
+            print(f"frames reaching the page, replay (idle)     : {(len(frames) - 1) / span:7.1f} /s over "
+                  f"{span:.1f} s ({len(frames)} frames; target >= 20)")
+
+            # a new run end to end: slider release -> whole gauge history in the page
+            page.evaluate("() => { window.__gauge_done = null; }")
+            t0 = page.evaluate("() => performance.now()")
+            handle.press("ArrowRight")
+            page.wait_for_function("() => window.__gauge_done !== null", timeout=60000)
+            print(f"slider release -> whole gauge history       : "
+                  f"{page.evaluate('() => window.__gauge_done') - t0:7.0f} ms  (target < 2000)")
             browser.close()
     finally:
         stop_server(proc)
