@@ -78,13 +78,18 @@ def simulate(config, on_frame=None, should_stop=None, keep_frames=True):
     frames, gauge_t, gauge_u = [], [np.zeros(1)], [parts.u[gi][None, :].copy()]
     diag = {"t": [], "mass": [], "momentum": [], "kinetic_energy": []}
 
-    def emit(t, step, new_t, new_u):
+    def snapshot(t, step, new_t, new_u):
         p = pressure(rho, parts.rho0, parts.c)
-        frame = Frame(t, step, x.copy(), rho.copy(), p, u.copy(), h.copy(), new_t, new_u)
+        return Frame(t, step, x.copy(), rho.copy(), p, u.copy(), h.copy(), new_t, new_u)
+
+    def emit(t, step, new_t, new_u):
         diag["t"].append(t)
         diag["mass"].append(m.sum())
         diag["momentum"].append(np.dot(m, u))
         diag["kinetic_energy"].append(0.5 * np.dot(m, u * u))
+        if not keep_frames and on_frame is None:
+            return None  # nobody looks at this frame: skip the copies
+        frame = snapshot(t, step, new_t, new_u)
         if keep_frames:
             frames.append(frame)
         if on_frame is not None:
@@ -122,6 +127,8 @@ def simulate(config, on_frame=None, should_stop=None, keep_frames=True):
         integrate.full_step(rho_h, u_h, h_h, drho, du, dh, dt_prev, rho, u, h)
         final = emit(t, step, chunk_t, chunk_u[:done])
 
+    if final is None:  # frames were not wanted: the final state still is
+        final = snapshot(t, step, gauge_t[-1], gauge_u[-1])
     return Result(
         config=config,
         t=np.concatenate(gauge_t),
