@@ -1,0 +1,210 @@
+"""High-resolution reference: a Lagrangian Godunov scheme in mass coordinates.
+
+Each body is cut into cells of mass dm = rho0 dx. With specific volume
+tau = 1/rho, the Lagrangian equations (paper eq. 7a in mass coordinates)
+
+    dtau/dt = du/dm,   du/dt = -dp/dm,   dx_face/dt = u_face
+
+are advanced with the exact Riemann solution at every face (solver.exact,
+here in compiled form: Newton on the monotone g(p) = f_L + f_R + u_R - u_L,
+safeguarded against rho <= 0, from the acoustic guess). Mass never crosses a
+face, so layer interfaces stay sharp. Free ends have p = 0. The
+projectile/target contact is a pair of faces: apart (or pulled into tension)
+each is a free surface; when they meet they become one face. Time step
+dt = cfl min(dx/c). Gauges sit in the cells that contain the SPH gauges'
+initial positions, so both record the same Lagrangian points.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._jit import jit
+from .setup import initial_particles
+
+
+@jit
+def _f(p, rho, pk, rho0, c):
+    """Velocity jump f_k(p) and its derivative (PHYSICS.md, exact Riemann solution)."""
+    rp = rho0 + p / (c * c)
+    if p > pk:
+        a = p - pk
+        b = 1.0 / rho - 1.0 / rp
+        f = math.sqrt(a * b)
+        df = (b + a / (rp * rp * c * c)) / (2.0 * f) if f > 0.0 else 1e300
+        return f, df
+    return c * math.log(rp / rho), 1.0 / (rp * c)
+
+
+@jit
+def riemann(rl, ul, r0l, cl, rr, ur, r0r, cr):
+    """(p*, u*) between the states (rho, u) left and right, exact to 1e-12."""
+    pl = cl * cl * (rl - r0l)
+    pr = cr * cr * (rr - r0r)
+    pmin = max(-r0l * cl * cl, -r0r * cr * cr)
+    zl, zr = rl * cl, rr * cr
+    p = (zl * zr * (ul - ur) + zr * pl + zl * pr) / (zl + zr)
+    if p <= pmin:
+        p = 0.5 * (pmin + max(pl, pr))
+    for _ in range(60):
+        fl, dfl = _f(p, rl, pl, r0l, cl)
+        fr, dfr = _f(p, rr, pr, r0r, cr)
+        g = fl + fr + ur - ul
+        step = g / (dfl + dfr)
+        new = p - step
+        if new <= pmin:
+            new = 0.5 * (p + pmin)
+        if abs(new - p) <= 1e-13 * (1.0 + abs(p)):
+            p = new
+            break
+        p = new
+    fl, _ = _f(p, rl, pl, r0l, cl)
+    fr, _ = _f(p, rr, pr, r0r, cr)
+    return p, 0.5 * (ul + ur) + 0.5 * (fr - fl)
+
+
+@jit
+def _free_right(rho, u, rho0, c):
+    """Face velocity of a free right end (p = 0) of a cell."""
+    f, _ = _f(0.0, rho, c * c * (rho - rho0), rho0, c)
+    return u - f
+
+
+@jit
+def _free_left(rho, u, rho0, c):
+    f, _ = _f(0.0, rho, c * c * (rho - rho0), rho0, c)
+    return u + f
+
+
+@jit
+def _advance(xf, xa, tau, u, m, rho0, c, contact, closed, t, t_stop, cfl,
+             gauge_cells, gauge_t, gauge_u, k0):
+    """Steps until t_stop. Faces: xf[k] between cells k-1 and k; the contact
+    face (index ``contact``) is xa (projectile side) and xf[contact] (target side).
+    Returns (t, closed, samples written)."""
+    n = tau.shape[0]
+    ps = np.empty(n + 1)
+    us = np.empty(n + 1)
+    k = k0
+    while t < t_stop - 1e-14:
+        dt = math.inf
+        for i in range(n):
+            d = m[i] * tau[i] / c[i]
+            if d < dt:
+                dt = d
+        dt = min(cfl * dt, t_stop - t)
+        for f in range(1, n):
+            ri, rj = 1.0 / tau[f - 1], 1.0 / tau[f]
+            ps[f], us[f] = riemann(ri, u[f - 1], rho0[f - 1], c[f - 1], rj, u[f], rho0[f], c[f])
+        ps[0], us[0] = 0.0, _free_left(1.0 / tau[0], u[0], rho0[0], c[0])
+        ps[n], us[n] = 0.0, _free_right(1.0 / tau[n - 1], u[n - 1], rho0[n - 1], c[n - 1])
+        ua = us[contact]
+        if contact > 0:
+            if closed and ps[contact] < 0.0:
+                closed = False  # the contact cannot hold tension: it opens
+            if not closed:
+                j = contact
+                ua = _free_right(1.0 / tau[j - 1], u[j - 1], rho0[j - 1], c[j - 1])
+                us[j] = _free_left(1.0 / tau[j], u[j], rho0[j], c[j])
+                ps[j] = 0.0
+        for i in range(n):
+            right = ua if i == contact - 1 else us[i + 1]
+            tau[i] += dt / m[i] * (right - us[i])
+            u[i] -= dt / m[i] * (ps[i + 1] - ps[i])
+        for f in range(n + 1):
+            xf[f] += dt * us[f]
+        xa += dt * ua
+        if contact > 0 and not closed and xa >= xf[contact]:
+            closed = True  # the gap closed: one face from now on
+            xa = xf[contact] = 0.5 * (xa + xf[contact])
+        if closed:
+            xa = xf[contact]
+        t += dt
+        if k < gauge_t.shape[0]:
+            gauge_t[k] = t
+            for g in range(gauge_cells.shape[0]):
+                gauge_u[k, g] = u[gauge_cells[g]]
+            k += 1
+    return t, closed, xa, k
+
+
+@dataclass
+class ReferenceResult:
+    """Same outputs as simulate(): gauges at the SPH gauges' Lagrangian points
+    and profiles at the requested times (cell centres)."""
+
+    t: np.ndarray
+    gauges: np.ndarray
+    gauge_names: tuple
+    times: np.ndarray
+    x: list
+    rho: list
+    p: list
+    u: list
+    body: np.ndarray
+    n_cells: int
+
+    def gauge(self, name):
+        return self.gauges[:, self.gauge_names.index(name)]
+
+    def profile_at(self, t):
+        k = int(np.argmin(np.abs(self.times - t)))
+        return self.x[k], self.rho[k], self.p[k], self.u[k]
+
+
+def reference(config, cells_per_length=4000, times=None, cfl=0.5):
+    """Run the Godunov reference of ``config`` to t_end; profiles at ``times``
+    (default: every Config.frame_dt)."""
+    xs, ms, r0s, cs, bodies = [], [], [], [], []
+    edges = []
+    start = 0.0
+    for k, body in enumerate(config.bodies):
+        if k == 1:
+            start += config.gap
+        n = max(4, round(body.thickness * cells_per_length))
+        dx = body.thickness / n
+        edges.append(start + dx * np.arange(n + 1))
+        ms.append(np.full(n, body.rho0 * dx))
+        r0s.append(np.full(n, body.rho0))
+        cs.append(np.full(n, body.c))
+        bodies.append(np.full(n, k))
+        xs.append(start + dx * (np.arange(n) + 0.5))
+        start += body.thickness
+    n_proj = ms[0].size
+    xf = np.concatenate([edges[0][:-1]] + [e[:-1] for e in edges[1:-1]] + [edges[-1]])
+    # the target's first face sits at the gap's far side; the projectile's end is xa
+    xa = edges[0][-1]
+    xf[n_proj] = edges[1][0]
+    m, rho0, c, body = map(np.concatenate, (ms, r0s, cs, bodies))
+    tau = 1.0 / rho0
+    u = np.where(body == 0, config.projectile_velocity, config.target_velocity).astype(float)
+    centres = np.concatenate(xs)
+    sph_gauges = initial_particles(config)
+    gx = sph_gauges.x[sph_gauges.gauge_index]
+    gauge_cells = np.array([int(np.argmin(np.abs(centres - x))) for x in gx], dtype=np.int64)
+
+    if times is None:
+        times = np.arange(0.0, config.t_end + 1e-12, config.frame_dt)
+    times = np.asarray(times, dtype=float)
+    gauge_u0 = u[gauge_cells].copy()
+    cap = int(config.t_end / (cfl * np.min(m / rho0 / c) * 0.25)) + len(times) + 16
+    gauge_t = np.empty(cap)
+    gauge_u = np.empty((cap, gauge_cells.size))
+    out = {"x": [], "rho": [], "p": [], "u": []}
+    t, closed, k = 0.0, config.gap == 0.0, 0
+    for stop in times:
+        t, closed, xa, k = _advance(xf, xa, tau, u, m, rho0, c, n_proj, closed, t, float(stop), cfl,
+                                    gauge_cells, gauge_t, gauge_u, k)
+        faces = xf.copy()
+        right = faces[1:].copy()
+        right[n_proj - 1] = xa
+        rho = 1.0 / tau
+        out["x"].append(0.5 * (faces[:-1] + right))
+        out["rho"].append(rho.copy())
+        out["p"].append(c * c * (rho - rho0))
+        out["u"].append(u.copy())
+    gt = np.concatenate([[0.0], gauge_t[:k]])
+    gu = np.vstack([gauge_u0[None, :], gauge_u[:k]])
+    return ReferenceResult(gt, gu, config.gauge_names, times, out["x"], out["rho"], out["p"], out["u"],
+                           body, int(m.size))
