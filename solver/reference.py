@@ -78,16 +78,17 @@ def _free_left(rho, u, rho0, c):
 
 
 @jit
-def _advance(xf, xa, tau, u, m, rho0, c, contact, closed, t, t_stop, cfl,
-             gauge_cells, gauge_t, gauge_u, k0):
-    """Steps until t_stop. Faces: xf[k] between cells k-1 and k; the contact
-    face (index ``contact``) is xa (projectile side) and xf[contact] (target side).
-    Returns (t, closed, samples written)."""
+def _advance(xf, xa, tau, u, m, rho0, c, contact, closed, bonded, t, t_stop, cfl,
+             gauge_cells, gauge_t, gauge_u):
+    """Steps until t_stop or until the gauge buffers are full. Faces: xf[k]
+    between cells k-1 and k; the contact face (index ``contact``) is xa
+    (projectile side) and xf[contact] (target side).
+    Returns (t, closed, xa, samples written)."""
     n = tau.shape[0]
     ps = np.empty(n + 1)
     us = np.empty(n + 1)
-    k = k0
-    while t < t_stop - 1e-14:
+    k = 0
+    while t < t_stop - 1e-14 and k < gauge_t.shape[0]:
         dt = math.inf
         for i in range(n):
             d = m[i] * tau[i] / c[i]
@@ -101,7 +102,7 @@ def _advance(xf, xa, tau, u, m, rho0, c, contact, closed, t, t_stop, cfl,
         ps[n], us[n] = 0.0, _free_right(1.0 / tau[n - 1], u[n - 1], rho0[n - 1], c[n - 1])
         ua = us[contact]
         if contact > 0:
-            if closed and ps[contact] < 0.0:
+            if closed and not bonded and ps[contact] < 0.0:
                 closed = False  # the contact cannot hold tension: it opens
             if not closed:
                 j = contact
@@ -121,11 +122,10 @@ def _advance(xf, xa, tau, u, m, rho0, c, contact, closed, t, t_stop, cfl,
         if closed:
             xa = xf[contact]
         t += dt
-        if k < gauge_t.shape[0]:
-            gauge_t[k] = t
-            for g in range(gauge_cells.shape[0]):
-                gauge_u[k, g] = u[gauge_cells[g]]
-            k += 1
+        gauge_t[k] = t
+        for g in range(gauge_cells.shape[0]):
+            gauge_u[k, g] = u[gauge_cells[g]]
+        k += 1
     return t, closed, xa, k
 
 
@@ -153,9 +153,13 @@ class ReferenceResult:
         return self.x[k], self.rho[k], self.p[k], self.u[k]
 
 
-def reference(config, cells_per_length=4000, times=None, cfl=0.5):
+def reference(config, cells_per_length=4000, times=None, cfl=0.5, contact="free"):
     """Run the Godunov reference of ``config`` to t_end; profiles at ``times``
-    (default: every Config.frame_dt)."""
+    (default: every Config.frame_dt). ``contact="free"`` lets the projectile/
+    target contact open under tension (physical); ``"bonded"`` glues it once
+    closed, as SPH's kernel sum across the contact effectively does."""
+    if contact not in ("free", "bonded"):
+        raise ValueError(f"contact must be 'free' or 'bonded', got {contact!r}")
     xs, ms, r0s, cs, bodies = [], [], [], [], []
     edges = []
     start = 0.0
@@ -187,24 +191,24 @@ def reference(config, cells_per_length=4000, times=None, cfl=0.5):
     if times is None:
         times = np.arange(0.0, config.t_end + 1e-12, config.frame_dt)
     times = np.asarray(times, dtype=float)
-    gauge_u0 = u[gauge_cells].copy()
-    cap = int(config.t_end / (cfl * np.min(m / rho0 / c) * 0.25)) + len(times) + 16
-    gauge_t = np.empty(cap)
-    gauge_u = np.empty((cap, gauge_cells.size))
+    gauge_t = [np.zeros(1)]
+    gauge_u = [u[gauge_cells][None, :].copy()]
     out = {"x": [], "rho": [], "p": [], "u": []}
-    t, closed, k = 0.0, config.gap == 0.0, 0
+    t, closed = 0.0, config.gap == 0.0
+    buf_t, buf_u = np.empty(4096), np.empty((4096, gauge_cells.size))
     for stop in times:
-        t, closed, xa, k = _advance(xf, xa, tau, u, m, rho0, c, n_proj, closed, t, float(stop), cfl,
-                                    gauge_cells, gauge_t, gauge_u, k)
-        faces = xf.copy()
-        right = faces[1:].copy()
+        while t < stop - 1e-14:
+            t, closed, xa, k = _advance(xf, xa, tau, u, m, rho0, c, n_proj, closed, contact == "bonded",
+                                        t, float(stop), cfl, gauge_cells, buf_t, buf_u)
+            gauge_t.append(buf_t[:k].copy())
+            gauge_u.append(buf_u[:k].copy())
+        right = xf[1:].copy()
         right[n_proj - 1] = xa
         rho = 1.0 / tau
-        out["x"].append(0.5 * (faces[:-1] + right))
+        out["x"].append(0.5 * (xf[:-1] + right))
         out["rho"].append(rho.copy())
         out["p"].append(c * c * (rho - rho0))
         out["u"].append(u.copy())
-    gt = np.concatenate([[0.0], gauge_t[:k]])
-    gu = np.vstack([gauge_u0[None, :], gauge_u[:k]])
+    gt, gu = np.concatenate(gauge_t), np.concatenate(gauge_u)
     return ReferenceResult(gt, gu, config.gauge_names, times, out["x"], out["rho"], out["p"], out["u"],
                            body, int(m.size))

@@ -1,0 +1,91 @@
+"""The exact Riemann solution, the Godunov reference, and SPH measured against it."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+import solver
+from solver.exact import RiemannSolution, Side, acoustic_coefficients, interface_state
+from solver.reference import reference
+
+P_STAR = 0.64039
+
+
+def test_sampled_symmetric_impact_has_two_shocks_at_the_rankine_hugoniot_speed():
+    sol = RiemannSolution(Side(1.0, 0.5, 1.0, 1.0), Side(1.0, -0.5, 1.0, 1.0))
+    (lh, lt), (rh, rt) = sol.wave_speeds()
+    assert lh == lt and rh == rt == pytest.approx(-lh)
+    # mass conservation across the right shock: rho_R (u_R - s) = rho* (u* - s)
+    s = sol.star
+    assert 1.0 * (-0.5 - rh) == pytest.approx(s.rho_right * (s.u - rh), rel=1e-12)
+    rho, u, p = sol.sample(np.array([lh - 1e-9, lh + 1e-9, 0.0, rh - 1e-9, rh + 1e-9]))
+    np.testing.assert_allclose(u, [0.5, 0.0, 0.0, 0.0, -0.5], atol=1e-12)
+    np.testing.assert_allclose(p, [0.0, P_STAR, P_STAR, P_STAR, 0.0], atol=1e-5)
+
+
+def test_rarefaction_fan_is_continuous_and_keeps_its_riemann_invariant():
+    sol = RiemannSolution(Side(1.0, -0.3, 1.0, 1.0), Side(1.0, 0.3, 1.0, 1.0))
+    (lh, lt), _ = sol.wave_speeds()
+    xi = np.linspace(lh, lt, 50)
+    rho, u, p = sol.sample(xi)
+    np.testing.assert_allclose(u + 1.0 * np.log(rho), -0.3 + 0.0, atol=1e-12)  # u + c ln rho
+    assert rho[0] == pytest.approx(1.0, abs=1e-9) and rho[-1] == pytest.approx(sol.star.rho_left, rel=1e-9)
+
+
+@pytest.mark.parametrize("case", ["al-glass-al", "st-carbon-st"])
+def test_weak_shock_at_an_interface_matches_the_acoustic_coefficients(case):
+    cfg = solver.load_case(case)
+    a, b = cfg.layers[0], cfg.layers[1]
+    r, t = acoustic_coefficients(a.impedance, b.impedance)
+    for p1 in (1e-3, 1e-4):
+        s = interface_state(p1, a, b, -0.5)
+        # first order in the amplitude: the error shrinks with p1
+        assert s.p / p1 == pytest.approx(t, abs=5 * p1)
+        assert (s.p - p1) / p1 == pytest.approx(r, abs=5 * p1)
+
+
+def test_reference_reaches_the_exact_impact_state():
+    cfg = solver.load_case("test-case")
+    ref = reference(cfg, 2000)
+    x, rho, p, u = ref.profile_at(0.2)
+    assert np.median(p[(x > 0.42) & (x < 0.48)]) == pytest.approx(P_STAR, rel=1e-4)
+    assert p.max() == pytest.approx(P_STAR, rel=2e-3)
+
+
+def test_reference_gap_closes_at_the_right_time():
+    cfg = solver.load_case("test-case-gap")  # gap 0.1 closed at relative speed 1: t = 0.1
+    ref = reference(cfg, 2000, times=[0.099, 0.2])
+    assert np.abs(ref.p[0]).max() < 1e-12  # not yet in contact
+    assert ref.p[1].max() == pytest.approx(P_STAR, rel=2e-3)
+
+
+def test_reference_converges_at_first_order():
+    cfg = solver.load_case("al-glass-al")
+    runs = {n: reference(cfg, n) for n in (250, 500, 1000, 2000)}
+
+    def l1(a, b):
+        return np.mean([np.abs(a.gauges[:, k] - np.interp(a.t, b.t, b.gauges[:, k])).mean() for k in range(3)])
+
+    e1, e2 = l1(runs[250], runs[1000]), l1(runs[500], runs[2000])
+    # first-order Godunov: halving the cells divides the error by ~1.9-2.0 (measured 1.99)
+    assert e1 / e2 > 1.8
+    assert e2 < 0.002
+
+
+@pytest.mark.parametrize("case", ["al-glass-al", "al-carbon-al", "st-glass-st", "st-carbon-st"])
+def test_sph_gauges_match_the_reference_and_converge(case):
+    cfg = solver.load_case(case)
+    ref = reference(cfg, 4000)
+    errors = []
+    for n in (400, 800, 1600):
+        # dt shrinks with the spacing, as the CFL bound does (st-glass-st at n = 1600,
+        # dt = 1e-4 is unstable and says so)
+        sph = solver.simulate(dataclasses.replace(cfg, n_per_length=n, dt=1e-4 * 400 / n), keep_frames=False)
+        g = np.column_stack([np.interp(sph.t, ref.t, ref.gauges[:, k]) for k in range(3)])
+        errors.append(np.abs(g - sph.gauges).mean(axis=0))
+    e400, e800, e1600 = errors
+    assert e400.max() <= 0.01  # velocity units of the impact speed
+    assert np.all(e800 < e400) and np.all(e1600 < e800)
+    assert math.isfinite(e1600.sum())
