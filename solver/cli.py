@@ -3,6 +3,7 @@
     sph1d cases
     sph1d run CASE_OR_TOML [--alpha-rho A] [--gap G] [--n-per-length N]
               [--t-end T] [--dt DT] [--gauges-csv PATH] [--profiles-csv PATH --at T]
+    sph1d compare CASE_OR_TOML [--at T] [--cells N]
 
 Every error is one line on stderr and a non-zero exit: 2 for bad input,
 1 for an unstable run, 130 when interrupted.
@@ -58,7 +59,34 @@ def build_parser():
     run.add_argument("--profiles-csv", metavar="PATH", help="write x,rho,p,u,h,material at --at")
     run.add_argument("--at", type=_positive_float, metavar="T", help="time of the profiles")
     run.add_argument("--quiet", action="store_true", help="no progress bar and no summary")
+    cmp_ = sub.add_parser("compare", help="error table of SPH (with and without the new term) "
+                          "against the Godunov reference")
+    cmp_.add_argument("case", help="preset name or .toml case file")
+    cmp_.add_argument("--at", type=_positive_float, default=0.2,
+                      help="time of the profile measures (default 0.2, the paper's figures)")
+    cmp_.add_argument("--cells", type=_int, default=4000, help="reference cells per unit length")
+    cmp_.add_argument("--n-per-length", type=_int, help="SPH particles per unit length")
     return parser
+
+
+def _compare(args):
+    from .metrics import error_row, format_table
+    from .reference import reference
+    config = load_case(args.case)
+    if args.n_per_length is not None:
+        config = dataclasses.replace(config, n_per_length=args.n_per_length)
+    if not 0.0 < args.at <= config.t_end:
+        raise ConfigError(f"--at must be in (0, t_end = {config.t_end:g}], got {args.at:g}")
+    if not 100 <= args.cells <= 20000:
+        raise ConfigError(f"--cells must be in [100, 20000], got {args.cells}")
+    ref = reference(config, args.cells, times=sorted({args.at, config.t_end}))
+    rows = [error_row(f"alpha_rho = {config.alpha_rho:g}",
+                      simulate(dataclasses.replace(config, density_term=True)), ref, args.at),
+            error_row("standard SPH", simulate(dataclasses.replace(config, density_term=False)), ref, args.at)]
+    print(f"{config.name}: SPH n_per_length = {config.n_per_length} against the Godunov reference "
+          f"({ref.n_cells} cells); profile measures at t = {args.at:g}, pressure as a fraction of p*")
+    print(format_table(rows))
+    return 0
 
 
 def _overrides(args):
@@ -129,6 +157,8 @@ def main(argv=None):
             for name in PRESETS:
                 print(f"{name:15s} {DESCRIPTIONS[name]}")
             return 0
+        if args.command == "compare":
+            return _compare(args)
         return _run(args)
     except ConfigError as exc:
         print(f"sph1d: error: {exc}", file=sys.stderr)

@@ -89,3 +89,24 @@ def test_sph_gauges_match_the_reference_and_converge(case):
     assert e400.max() <= 0.01  # velocity units of the impact speed
     assert np.all(e800 < e400) and np.all(e1600 < e800)
     assert math.isfinite(e1600.sum())
+
+
+def test_error_measures_show_the_papers_finding():
+    from solver.metrics import error_row
+    cfg = solver.load_case("test-case")
+    ref = reference(cfg, 4000)
+    new = error_row("new", solver.simulate(cfg), ref, 0.2)
+    std = error_row("std", solver.simulate(dataclasses.replace(cfg, density_term=False)), ref, 0.2)
+    assert std.overshoot > 0.05 and abs(new.overshoot) < 0.01  # Fig. 3 vs Fig. 4 at the impact point
+    assert std.blips[0] > 0.10 and new.blips[0] < 0.02  # the alpha|beta interface blip
+    assert new.profile_p < 0.02 and new.momentum < 1e-14
+
+
+def test_cli_compare_prints_the_error_table(capsys):
+    from solver.cli import main
+    assert main(["compare", "test-case", "--cells", "1000"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[1].split()[:2] == ["run", "L1"] and out[2].startswith("alpha_rho = 0.3")
+    assert out[3].startswith("standard SPH") and len(out) == 4
+    assert main(["compare", "test-case", "--cells", "5"]) == 2
+    assert "--cells must be in" in capsys.readouterr().err
