@@ -81,20 +81,25 @@ def profile_element(quantity, ranges, height=230, width=640):
                         ("material", "@material"), *[(d, f"@{d}{{0.0000}}") for d in others]])
     lines = hv.Segments(([], [], [], [])).opts(
         color="#555555", line_dash="dashed", line_width=1)
-    return hv.Overlay([points, lines]).opts(
+    ref = hv.Curve(([], []), X, hv.Dimension("ref_" + quantity, label=QUANTITIES[quantity]),
+                   label="reference").opts(color="black", line_width=1.2, alpha=0.8)
+    return hv.Overlay([points, lines, ref]).opts(
         xlim=ranges["x"], ylim=ranges[quantity], height=height, width=width,
         title=QUANTITIES[quantity])
 
 
 def gauge_element(names, ranges, height=300, width=640):
     """Velocity histories u(t) at the Lagrangian gauges, and a playhead line."""
-    curves = [hv.Curve(([], []), hv.Dimension("t", label="t", range=ranges["t"]),
-                       hv.Dimension(g, label="u", range=ranges["u"]), label=f"gauge {g}")
-              .opts(line_width=2, tools=["hover"]) for g in names]
+    t = hv.Dimension("t", label="t", range=ranges["t"])
+    colors = [PALETTE[k % len(PALETTE)] for k in range(len(names))]
+    curves = [hv.Curve(([], []), t, hv.Dimension(g, label="u", range=ranges["u"]), label=f"gauge {g}")
+              .opts(line_width=2, tools=["hover"], color=col) for g, col in zip(names, colors)]
+    refs = [hv.Curve(([], []), t, hv.Dimension("ref_" + g, label="u"), label=f"reference {g}")
+            .opts(line_width=1.2, line_dash="dashed", color=col) for g, col in zip(names, colors)]
     playhead = hv.VLine(0.0).opts(color="#999999", line_width=1)
-    return hv.Overlay(curves + [playhead]).opts(
+    return hv.Overlay(curves + refs + [playhead]).opts(
         xlim=ranges["t"], ylim=ranges["u"], height=height, width=width,
-        legend_position="bottom_right", title="gauge velocities u(t)")
+        legend_position="top_left", title="gauge velocities u(t)")
 
 
 def render(element):
@@ -120,12 +125,12 @@ def source_with(fig, column):
 
 
 def share_source(fig, column, source):
-    """Point the renderer of ``fig`` that draws ``column`` at ``source``."""
+    """Point the renderer of ``fig`` that draws ``column`` at ``source``; returns the renderer."""
     for r in fig.renderers:
         if column in getattr(r, "data_source", {}).data:
             r.data_source = source
             r.view = CDSView()
-            return
+            return r
     raise KeyError(column)
 
 
@@ -145,5 +150,5 @@ def compare_plot(curves, gauge, t_end, u_range, height=230, width=640):
     if not items:
         items = [hv.Curve(([], []), "t", hv.Dimension("u_" + gauge, label="u"))]
     return hv.Overlay(items).opts(title=f"velocity at gauge {gauge}", xlim=(0, t_end), ylim=u_range,
-                                  height=height, width=width, legend_position="bottom_right",
+                                  height=height, width=width, legend_position="top_left",
                                   tools=["hover"], framewise=False)

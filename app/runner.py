@@ -11,6 +11,8 @@ import logging
 import threading
 import time
 
+import numpy as np
+
 from solver import SimulationError, is_compiled, simulate
 
 log = logging.getLogger(__name__)
@@ -68,6 +70,25 @@ class RunRecord(Job):
     def progress(self):
         """Fraction of t_end computed so far."""
         return self.frames[-1].t / self.config.t_end if self.frames else 0.0
+
+
+class ReferenceRecord(Job):
+    """The Godunov reference of a config (solver.reference), profiles at its frame times."""
+
+    def __init__(self, config, cells_per_length):
+        super().__init__()
+        self.config = config
+        self.cells_per_length = cells_per_length
+        self.result = None
+
+    def execute(self, should_stop):
+        from solver.reference import reference
+        times = np.arange(0.0, self.config.t_end + 1e-12, self.config.frame_dt)
+        self.result = reference(self.config, self.cells_per_length, times=times)
+
+    @property
+    def progress(self):
+        return 1.0 if self.result is not None else 0.0
 
 
 class BatchRecord(Job):

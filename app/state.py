@@ -19,16 +19,18 @@ from bokeh.models import ColumnDataSource, Span
 
 import solver
 from solver import PRESETS, ConfigError, Layer
+from solver import metrics
 from solver.export import gauges_csv, material_labels, profiles_csv
 from solver.kernels import KERNELS
 from solver.materials import MATERIALS
 
 from . import plots, query
-from .runner import BatchRecord, Runner, RunRecord
+from .runner import BatchRecord, ReferenceRecord, Runner, RunRecord
 
 log = logging.getLogger(__name__)
 
 TICK_MS = 40
+REFERENCE_CELLS = 1500  # per unit length: ~4x finer than the SPH's L1 error at n = 400, ~0.2 s a case
 BODIES = ("projectile", "layer1", "layer2", "layer3")
 BODY_TITLES = {"projectile": "Projectile", "layer1": "Target layer 1", "layer2": "Target layer 2",
                "layer3": "Target layer 3"}
@@ -91,12 +93,14 @@ class Explorer(pn.viewable.Viewer):
     compare_status = param.String("")
     legend = param.String("")
     shown_time = param.String("t = 0.0000", doc="time of the frame on screen")
+    show_reference = param.Boolean(False, doc="overlay the Godunov reference (solver.reference)")
+    reference_text = param.String("", doc="L1 errors against the reference")
 
     CONFIG_PARAMS = ("impact_speed", "reference_density",
                      *(f"{k}_{b}" for b in BODIES for k in ("material", "rho0", "ca")),
                      "alpha_rho", "density_term", "gap", "n_per_length", "t_end", "kernel",
                      "time_step", "dt", "omega")
-    URL_PARAMS = ("preset",) + CONFIG_PARAMS
+    URL_PARAMS = ("preset",) + CONFIG_PARAMS + ("show_reference",)
 
     def __init__(self, **params):
         preset = params.get("preset", self.param.preset.default)
@@ -107,6 +111,10 @@ class Explorer(pn.viewable.Viewer):
         self._geometry = None
         self.runner = Runner("sph1d-solver")
         self.compare_runner = Runner("sph1d-compare")
+        self.reference_runner = Runner("sph1d-reference")
+        self._reference = None
+        self._reference_shown = False
+        self._ref_renderers = []
         self._record = None
         self._compare = None
         self._compare_sent = -1
@@ -237,6 +245,9 @@ class Explorer(pn.viewable.Viewer):
         self._record = self.runner.submit(RunRecord(cfg))
         self._view_config(cfg)
         self._reset_figures(cfg)
+        self._reference, self._reference_shown = None, False
+        if self.show_reference:
+            self._reference = self.reference_runner.submit(ReferenceRecord(cfg, REFERENCE_CELLS))
         self._sent_frames = 0
         self._frame_index = -1
         self.shown_frame = None
@@ -265,11 +276,19 @@ class Explorer(pn.viewable.Viewer):
         # the three figures: one message per frame instead of six
         self.particles = ColumnDataSource(plots.empty_columns())
         self.interfaces = ColumnDataSource({"x0": [], "x1": [], "y0": [], "y1": []})
-        for fig in self.figures.values():
+        self.ref_profile = ColumnDataSource({"x": [], "ref_rho": [], "ref_p": [], "ref_u": []})
+        self._ref_renderers = []
+        for q, fig in self.figures.items():
             plots.share_source(fig, "color", self.particles)
             plots.share_source(fig, "x0", self.interfaces)
+            self._ref_renderers.append(plots.share_source(fig, "ref_" + q, self.ref_profile))
         self.gauge_figure = plots.render(plots.gauge_element(cfg.gauge_names, self._ranges))
         self._gauge_src = {g: plots.source_with(self.gauge_figure, g) for g in cfg.gauge_names}
+        self.ref_gauges = ColumnDataSource({"t": [], **{"ref_" + g: [] for g in cfg.gauge_names}})
+        self._ref_renderers += [plots.share_source(self.gauge_figure, "ref_" + g, self.ref_gauges)
+                                for g in cfg.gauge_names]
+        for r in self._ref_renderers:
+            r.visible = self.show_reference
         self._playhead = self.gauge_figure.select_one({"type": Span})
         self._reset_figures(cfg)
 
@@ -283,6 +302,9 @@ class Explorer(pn.viewable.Viewer):
         for g, src in self._gauge_src.items():
             src.data = {"t": np.zeros(0), g: np.zeros(0)}
         self._playhead.location = 0.0
+        self.ref_profile.data = {k: np.zeros(0) for k in self.ref_profile.data}
+        self.ref_gauges.data = {k: np.zeros(0) for k in self.ref_gauges.data}
+        self.reference_text = ""
 
     def tick(self):
         """Periodic callback: stream what the worker produced since the last tick."""
@@ -301,10 +323,38 @@ class Explorer(pn.viewable.Viewer):
             if doc is not None:
                 doc.unhold()
 
+    @param.depends("show_reference", watch=True)
+    def _on_show_reference(self):
+        self._write_url()
+        for r in self._ref_renderers:
+            r.visible = self.show_reference
+        rec = self._record
+        if self.show_reference and rec is not None and self._reference is None:
+            self._reference = self.reference_runner.submit(ReferenceRecord(rec.config, REFERENCE_CELLS))
+            self._reference_shown = False
+
+    def _tick_reference(self, rec):
+        ref = self._reference
+        if ref is None or ref.config is not rec.config or not ref.finished:
+            return
+        if ref.status == "failed":
+            self.reference_text = f"reference failed: {ref.error}"
+            self._reference = None
+            return
+        res = ref.result
+        if not self._reference_shown:
+            self._reference_shown = True
+            self.ref_gauges.data = {"t": res.t, **{"ref_" + g: res.gauge(g) for g in res.gauge_names}}
+            self._frame_index = -1  # redraw the frame with its reference profile
+        if rec.status == "done" and not self.reference_text:
+            l1 = metrics.gauge_l1(rec.result, res)
+            self.reference_text = "L1 vs reference: " + ", ".join(f"u {g} {v:.4f}" for g, v in l1.items())
+
     def _tick_run(self, wall):
         rec = self._record
         if rec is None:
             return
+        self._tick_reference(rec)
         frames = rec.frames
         n = len(frames)
         cfg = rec.config
@@ -371,6 +421,10 @@ class Explorer(pn.viewable.Viewer):
         self._frame_index = k
         f = frames[k]
         self.particles.data = plots.profile_columns(f, self._labels, self._colors)
+        ref = self._reference
+        if self._reference_shown and ref is not None and ref.config is rec.config:
+            x, rho, p, u = ref.result.profile_at(f.t)
+            self.ref_profile.data = {"x": x, "ref_rho": rho, "ref_p": p, "ref_u": u}
         self.interfaces.data = plots.interface_segments(f, rec.config.body_counts())
         self._playhead.location = f.t
         self.shown_time = f"t = {f.t:.4f}"
@@ -450,6 +504,7 @@ class Explorer(pn.viewable.Viewer):
         self._periodic = None
         self.runner.close()
         self.compare_runner.close()
+        self.reference_runner.close()
 
     def _on_session_destroyed(self, session_context):
         # the document drops its callbacks itself; removing one here, while it

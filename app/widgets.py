@@ -58,6 +58,8 @@ def controls(explorer):
                                 styles={"font-size": "12px"}, margin=(0, 10))
     method = pn.Column(
         pn.widgets.Checkbox.from_param(explorer.param.density_term, name="new density term (eq. 22)"),
+        pn.widgets.Checkbox.from_param(explorer.param.show_reference,
+                                       name="show the Godunov reference (exact Riemann faces)"),
         _slider(explorer, "alpha_rho", name="alpha_rho", format="0.00"),
         _slider(explorer, "gap", name="gap", format="0.00"),
         sizing_mode="stretch_width")
@@ -124,7 +126,8 @@ def build_layout(explorer):
                          "computed in the background (the paper's Figs. 6-8 by default).", width=640),
         pick, pn.Row(go, pn.pane.Str(explorer.param.compare_status, width=500)),
         *explorer.compare_panes)
-    legend = pn.pane.HTML(explorer.param.legend, margin=(0, 10))
+    legend = pn.Row(pn.pane.HTML(explorer.param.legend, margin=(0, 10)),
+                    pn.pane.Str(explorer.param.reference_text, css_classes=["sph1d-reference"]))
     alert = pn.pane.Alert(explorer.param.message, alert_type="warning", width=1300,
                           visible=pn.bind(bool, explorer.param.message), css_classes=["sph1d-message"])
     return pn.Column(playback(explorer), alert, legend,

@@ -171,3 +171,20 @@ def test_scrubbing_pauses_and_shows_that_frame(explorer_factory, tick_until):
     assert e.particles.data["u"] is not None
     e.restart_playback()
     assert e.playing and e.time == 0.0
+
+
+def test_reference_overlay_fills_in_with_its_l1_errors(explorer_factory, tick_until):
+    from solver import metrics
+    from solver.reference import reference
+    e = explorer_factory(preset="al-glass-al", speed=2.0, show_reference=True)
+    e.start()
+    tick_until(e, lambda: _done(e)() and e.reference_text.startswith("L1"), timeout=60)
+    assert all(r.visible for r in e._ref_renderers)
+    ref = reference(e.config(), 1500, times=e._reference.result.times)
+    np.testing.assert_allclose(e.ref_gauges.data["ref_B"], ref.gauge("B"))
+    l1 = metrics.gauge_l1(e._record.result, ref)
+    assert f"u A {l1['A']:.4f}" in e.reference_text and l1["A"] < 0.01
+    x, rho, p, u = ref.profile_at(e.shown_frame.t)
+    np.testing.assert_allclose(e.ref_profile.data["ref_p"], p)
+    e.show_reference = False
+    assert not any(r.visible for r in e._ref_renderers)
