@@ -132,6 +132,8 @@ class Explorer(pn.viewable.Viewer):
         cfg = self._safe_config() or solver.load_case(preset)
         self._view_config(cfg)
         self._build_figures(cfg)
+        self.xt_pane = pn.pane.Bokeh(self._xt_figure(None), css_classes=["sph1d-xt"])
+        self._xt_shown = None
         self.compare_data = {}
         self.compare_panes = [pn.pane.Bokeh(self._compare_figure(g), css_classes=[f"sph1d-compare-{g}"])
                               for g in "ABC"]
@@ -375,6 +377,9 @@ class Explorer(pn.viewable.Viewer):
             self._show(rec, self.time)
         self.progress = int(round(100 * rec.progress))
         self.status = self._status_text(rec)
+        if rec.status == "done" and self._xt_shown is not rec:
+            self._xt_shown = rec
+            self.xt_pane.object = self._xt_figure(rec)
         if rec.status == "done" and not self.playing and self._compare is None:
             self.run_compare()  # once the first run has played, not competing with it
         if rec.status == "failed" and rec.run_id not in self._notified:
@@ -512,6 +517,11 @@ class Explorer(pn.viewable.Viewer):
         self.close(remove_callback=False)
 
     # ----- views ---------------------------------------------------------------
+    def _xt_figure(self, rec):
+        frames = rec.frames if rec is not None else []
+        counts = rec.config.body_counts() if rec is not None else self._shown_config.body_counts()
+        return plots.render(plots.xt_element(frames, counts, self._ranges))
+
     def _compare_figure(self, gauge):
         data = self.compare_data
         t_end = max([t[-1] for t, _ in data.values()], default=0.75)

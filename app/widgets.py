@@ -131,4 +131,4 @@ def build_layout(explorer):
     alert = pn.pane.Alert(explorer.param.message, alert_type="warning", width=1300,
                           visible=pn.bind(bool, explorer.param.message), css_classes=["sph1d-message"])
     return pn.Column(playback(explorer), alert, legend,
-                     pn.Row(controls(explorer), profiles, pn.Column(gauge_pane, compare_block)))
+                     pn.Row(controls(explorer), profiles, pn.Column(gauge_pane, explorer.xt_pane, compare_block)))

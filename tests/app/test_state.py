@@ -188,3 +188,19 @@ def test_reference_overlay_fills_in_with_its_l1_errors(explorer_factory, tick_un
     np.testing.assert_allclose(e.ref_profile.data["ref_p"], p)
     e.show_reference = False
     assert not any(r.visible for r in e._ref_renderers)
+
+
+def test_xt_diagram_shows_the_finished_run(explorer_factory, tick_until):
+    e = explorer_factory(preset="test-case", speed=2.0)
+    e.start()
+    tick_until(e, _done(e))
+    fig = e.xt_pane.object
+    points = [r for r in fig.renderers if "p" in r.data_source.data]
+    assert len(points) == 1 and len(points[0].data_source.data["p"]) >= 20_000
+    paths = [r for r in fig.renderers if r not in points]
+    assert len(paths) == 3  # contact and the two layer interfaces
+    n_proj = e.config().body_counts()[0]
+    last = e._record.frames[-1]
+    path = paths[0].data_source.data  # the projectile/target contact over time
+    assert len(path["t"]) == len(e._record.frames) and path["t"][-1] == pytest.approx(0.2)
+    assert path["x"][-1] == pytest.approx(0.5 * (last.x[n_proj - 1] + last.x[n_proj]), abs=1e-12)
