@@ -8,7 +8,7 @@ PORT ?= 5006
 ADDRESS ?= localhost
 export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba-cache
 
-.PHONY: serve test test-fast chromium bench clean
+.PHONY: serve test test-fast test-panel110 chromium bench clean
 
 $(STAMP): pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -29,8 +29,16 @@ test: $(STAMP) chromium
 test-fast: $(STAMP)
 	$(BIN)/python -m pytest -q -m "not browser"
 
+# The same suite on Python 3.12+, where pip resolves Panel 1.10 (Panel 1.9 on 3.11).
+PY312 ?= python3.12
+test-panel110: chromium
+	@test -x .venv312/bin/python || $(PY312) -m venv .venv312
+	.venv312/bin/python -m pip install --quiet --upgrade pip
+	.venv312/bin/python -m pip install --quiet -e ".[test]"
+	NUMBA_CACHE_DIR=$(CURDIR)/.numba-cache-312 .venv312/bin/python -m pytest -q
+
 bench: $(STAMP)
 	$(BIN)/python benchmarks/solver_speed.py
 
 clean:
-	rm -rf $(VENV) .numba-cache .pytest_cache
+	rm -rf $(VENV) .venv312 .numba-cache .numba-cache-312 .pytest_cache
