@@ -11,6 +11,7 @@ waits for the browser, and frames of a cancelled run are never read.
 import io
 import logging
 import time
+from dataclasses import replace
 
 import numpy as np
 import panel as pn
@@ -94,13 +95,15 @@ class Explorer(pn.viewable.Viewer):
     legend = param.String("")
     shown_time = param.String("t = 0.0000", doc="time of the frame on screen")
     show_reference = param.Boolean(False, doc="overlay the Godunov reference (solver.reference)")
+    side_by_side = param.Boolean(False, doc="the same run with the new term switched the other way, "
+                                 "beside it (the paper's Fig. 3 vs Fig. 4)")
     reference_text = param.String("", doc="L1 errors against the reference")
 
     CONFIG_PARAMS = ("impact_speed", "reference_density",
                      *(f"{k}_{b}" for b in BODIES for k in ("material", "rho0", "ca")),
                      "alpha_rho", "density_term", "gap", "n_per_length", "t_end", "kernel",
                      "time_step", "dt", "omega")
-    URL_PARAMS = ("preset",) + CONFIG_PARAMS + ("show_reference",)
+    URL_PARAMS = ("preset",) + CONFIG_PARAMS + ("show_reference", "side_by_side")
 
     def __init__(self, **params):
         preset = params.get("preset", self.param.preset.default)
@@ -112,6 +115,9 @@ class Explorer(pn.viewable.Viewer):
         self.runner = Runner("sph1d-solver")
         self.compare_runner = Runner("sph1d-compare")
         self.reference_runner = Runner("sph1d-reference")
+        self.twin_runner = Runner("sph1d-twin")
+        self._twin = None
+        self.twin_pane = None  # built with the figures, after the parameters are set
         self._reference = None
         self._reference_shown = False
         self._ref_renderers = []
@@ -133,6 +139,16 @@ class Explorer(pn.viewable.Viewer):
         self._view_config(cfg)
         self._build_figures(cfg)
         self.xt_pane = pn.pane.Bokeh(self._xt_figure(None), css_classes=["sph1d-xt"])
+        self.twin_figure = plots.render(plots.profile_element("p", self._ranges))
+        self.twin_particles = ColumnDataSource(plots.empty_columns())
+        self.twin_interfaces = ColumnDataSource({"x0": [], "x1": [], "y0": [], "y1": []})
+        plots.share_source(self.twin_figure, "color", self.twin_particles)
+        plots.share_source(self.twin_figure, "x0", self.twin_interfaces)
+        twin_ref = plots.share_source(self.twin_figure, "ref_p", self.ref_profile)
+        twin_ref.visible = self.show_reference
+        self._ref_renderers.append(twin_ref)
+        self.twin_pane = pn.pane.Bokeh(self.twin_figure, visible=self.side_by_side,
+                                       css_classes=["sph1d-twin"])
         self._xt_shown = None
         self.compare_data = {}
         self.compare_panes = [pn.pane.Bokeh(self._compare_figure(g), css_classes=[f"sph1d-compare-{g}"])
@@ -247,6 +263,10 @@ class Explorer(pn.viewable.Viewer):
         self._record = self.runner.submit(RunRecord(cfg))
         self._view_config(cfg)
         self._reset_figures(cfg)
+        self._twin = None
+        self._reset_twin(cfg)
+        if self.side_by_side:
+            self._submit_twin(cfg)
         self._reference, self._reference_shown = None, False
         if self.show_reference:
             self._reference = self.reference_runner.submit(ReferenceRecord(cfg, REFERENCE_CELLS))
@@ -334,6 +354,30 @@ class Explorer(pn.viewable.Viewer):
         if self.show_reference and rec is not None and self._reference is None:
             self._reference = self.reference_runner.submit(ReferenceRecord(rec.config, REFERENCE_CELLS))
             self._reference_shown = False
+
+    def _submit_twin(self, cfg):
+        twin = replace(cfg, density_term=not cfg.density_term)
+        self._twin = self.twin_runner.submit(RunRecord(twin))
+        label = f"with the new term (alpha_rho = {twin.alpha_rho:g})" if twin.density_term \
+            else "standard SPH (no density term)"
+        self.twin_figure.title.text = f"pressure p, {label}"
+
+    def _reset_twin(self, cfg):
+        self.twin_particles.data = plots.empty_columns()
+        self.twin_interfaces.data = {k: np.zeros(0) for k in ("x0", "x1", "y0", "y1")}
+        self.twin_figure.x_range.start, self.twin_figure.x_range.end = self._ranges["x"]
+        self.twin_figure.y_range.start, self.twin_figure.y_range.end = self._ranges["p"]
+
+    @param.depends("side_by_side", watch=True)
+    def _on_side_by_side(self):
+        if self.twin_pane is None:
+            return
+        self._write_url()
+        self.twin_pane.visible = self.side_by_side
+        rec = self._record
+        if self.side_by_side and rec is not None and self._twin is None:
+            self._submit_twin(rec.config)
+            self._frame_index = -1
 
     def _tick_reference(self, rec):
         ref = self._reference
@@ -426,6 +470,13 @@ class Explorer(pn.viewable.Viewer):
         self._frame_index = k
         f = frames[k]
         self.particles.data = plots.profile_columns(f, self._labels, self._colors)
+        twin = self._twin
+        if twin is not None and len(twin.frames) > k:
+            g = twin.frames[k]
+            self.twin_particles.data = plots.profile_columns(g, self._labels, self._colors)
+            self.twin_interfaces.data = plots.interface_segments(g, rec.config.body_counts())
+        elif twin is not None and twin.status == "failed":
+            self.twin_figure.title.text = f"twin run stopped: {twin.error[:80]}"
         ref = self._reference
         if self._reference_shown and ref is not None and ref.config is rec.config:
             x, rho, p, u = ref.result.profile_at(f.t)
@@ -510,6 +561,7 @@ class Explorer(pn.viewable.Viewer):
         self.runner.close()
         self.compare_runner.close()
         self.reference_runner.close()
+        self.twin_runner.close()
 
     def _on_session_destroyed(self, session_context):
         # the document drops its callbacks itself; removing one here, while it

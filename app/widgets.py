@@ -60,6 +60,8 @@ def controls(explorer):
         pn.widgets.Checkbox.from_param(explorer.param.density_term, name="new density term (eq. 22)"),
         pn.widgets.Checkbox.from_param(explorer.param.show_reference,
                                        name="show the Godunov reference (exact Riemann faces)"),
+        pn.widgets.Checkbox.from_param(explorer.param.side_by_side,
+                                       name="side by side: the other setting of the new term"),
         _slider(explorer, "alpha_rho", name="alpha_rho", format="0.00"),
         _slider(explorer, "gap", name="gap", format="0.00"),
         sizing_mode="stretch_width")
@@ -131,4 +133,4 @@ def build_layout(explorer):
     alert = pn.pane.Alert(explorer.param.message, alert_type="warning", width=1300,
                           visible=pn.bind(bool, explorer.param.message), css_classes=["sph1d-message"])
     return pn.Column(playback(explorer), alert, legend,
-                     pn.Row(controls(explorer), profiles, pn.Column(gauge_pane, explorer.xt_pane, compare_block)))
+                     pn.Row(controls(explorer), profiles, pn.Column(explorer.twin_pane, gauge_pane, explorer.xt_pane, compare_block)))

@@ -204,3 +204,16 @@ def test_xt_diagram_shows_the_finished_run(explorer_factory, tick_until):
     path = paths[0].data_source.data  # the projectile/target contact over time
     assert len(path["t"]) == len(e._record.frames) and path["t"][-1] == pytest.approx(0.2)
     assert path["x"][-1] == pytest.approx(0.5 * (last.x[n_proj - 1] + last.x[n_proj]), abs=1e-12)
+
+
+def test_side_by_side_shows_standard_sph_beside_the_new_term(explorer_factory, tick_until):
+    e = explorer_factory(preset="test-case", speed=2.0, side_by_side=True)
+    e.start()
+    tick_until(e, lambda: _done(e)() and e._twin.finished)
+    e._frame_index = -1
+    e.tick()
+    assert e.twin_pane.visible and "standard SPH" in e.twin_figure.title.text
+    standard = solver.simulate(dataclasses.replace(e.config(), density_term=False))
+    np.testing.assert_array_equal(e.twin_particles.data["p"], standard.final.p)
+    # Fig. 3 beside Fig. 4: the overshoot only on the standard side
+    assert e.twin_particles.data["p"].max() > 1.05 * 0.64039 > 1.01 * e.particles.data["p"].max()
