@@ -4,6 +4,7 @@
     sph1d run CASE_OR_TOML [--alpha-rho A] [--gap G] [--n-per-length N]
               [--t-end T] [--dt DT] [--gauges-csv PATH] [--profiles-csv PATH --at T]
     sph1d compare CASE_OR_TOML [--at T] [--cells N]
+    sph1d figures --out DIR [--cells N]
 
 Every error is one line on stderr and a non-zero exit: 2 for bad input,
 1 for an unstable run, 130 when interrupted.
@@ -66,7 +67,20 @@ def build_parser():
                       help="time of the profile measures (default 0.2, the paper's figures)")
     cmp_.add_argument("--cells", type=_int, default=4000, help="reference cells per unit length")
     cmp_.add_argument("--n-per-length", type=_int, help="SPH particles per unit length")
+    figs = sub.add_parser("figures", help="regenerate the paper's Figs. 3-8 (PNG + CSV) with the reference")
+    figs.add_argument("--out", required=True, metavar="DIR", help="output folder (created)")
+    figs.add_argument("--cells", type=_int, default=4000, help="reference cells per unit length")
     return parser
+
+
+def _figures(args):
+    if not 100 <= args.cells <= 20000:
+        raise ConfigError(f"--cells must be in [100, 20000], got {args.cells}")
+    # matplotlib lives outside solver/, which stays free of plotting imports
+    from figures.paper import make_all
+    for png in make_all(args.out, args.cells):
+        print(png)
+    return 0
 
 
 def _compare(args):
@@ -159,6 +173,8 @@ def main(argv=None):
             return 0
         if args.command == "compare":
             return _compare(args)
+        if args.command == "figures":
+            return _figures(args)
         return _run(args)
     except ConfigError as exc:
         print(f"sph1d: error: {exc}", file=sys.stderr)

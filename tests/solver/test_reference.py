@@ -110,3 +110,26 @@ def test_cli_compare_prints_the_error_table(capsys):
     assert out[3].startswith("standard SPH") and len(out) == 4
     assert main(["compare", "test-case", "--cells", "5"]) == 2
     assert "--cells must be in" in capsys.readouterr().err
+
+
+def test_cli_figures_writes_the_papers_figs_3_to_8(tmp_path, capsys):
+    from solver.cli import main
+    assert main(["figures", "--out", str(tmp_path), "--cells", "500"]) == 0
+    for n in range(3, 9):
+        png, csv = tmp_path / f"fig{n}.png", tmp_path / f"fig{n}.csv"
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20_000
+        header = csv.read_text().splitlines()[0]
+        if n <= 5:
+            assert header == "x,rho,p,u,material,rho_ref,p_ref,u_ref"
+        else:
+            assert header.split(",")[:3] == ["t", "al-glass-al", "al-glass-al_ref"]
+    rows = (tmp_path / "fig3.csv").read_text().splitlines()[1:]
+    p = [float(r.split(",")[2]) for r in rows]
+    assert max(p) > 1.05 * 0.64039  # Fig. 3 keeps its overshoot
+
+
+def test_solver_does_not_import_matplotlib_for_the_figures_command():
+    import subprocess
+    import sys
+    code = "import sys, solver.cli; print('matplotlib' in sys.modules)"
+    assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True).stdout.strip() == "False"

@@ -1,0 +1,1 @@
+"""Static figures (matplotlib): the paper's Figs. 3-8 regenerated with the reference overlaid."""
