@@ -126,7 +126,7 @@ class Config:
             raise ConfigError("projectile_velocity must exceed target_velocity when there is a gap, "
                               "or the bodies never meet")
         n = self.n_per_length
-        if isinstance(n, bool) or not isinstance(n, (int, float)) or n != int(n):
+        if isinstance(n, bool) or not isinstance(n, (int, float)) or not math.isfinite(n) or n != int(n):
             raise ConfigError(f"n_per_length must be an integer, got {n!r}")
         if not 10 <= n <= 100_000:
             raise ConfigError(f"n_per_length must be in [10, 100000], got {n}")

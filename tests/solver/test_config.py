@@ -44,6 +44,8 @@ thickness = 0.2
     ({"n_per_length": 3}, "n_per_length"),
     ({"n_per_length": 10**7}, "n_per_length"),
     ({"n_per_length": 400.5}, "n_per_length"),
+    ({"n_per_length": float("nan")}, "n_per_length"),  # found by the fuzzer
+    ({"n_per_length": float("inf")}, "n_per_length"),
     ({"dt": 0.0}, "dt"),
     ({"dt": float("nan")}, "dt"),
     ({"alpha_rho": "lots"}, "alpha_rho"),
