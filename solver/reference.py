@@ -7,7 +7,11 @@ tau = 1/rho, the Lagrangian equations (paper eq. 7a in mass coordinates)
 
 are advanced with the exact Riemann solution at every face (solver.exact,
 here in compiled form: Newton on the monotone g(p) = f_L + f_R + u_R - u_L,
-safeguarded against rho <= 0, from the acoustic guess). Mass never crosses a
+safeguarded against rho <= 0, from the acoustic guess). Order 2 (default) is
+MUSCL-Hancock: minmod slopes inside each body, half-step evolved face states;
+order 1 is plain Godunov. Shocks keep the L1 error first order either way
+(measured: halving the cells divides it by 1.94-2.00); order 2 makes it ~40%
+smaller. Mass never crosses a
 face, so layer interfaces stay sharp. Free ends have p = 0. The
 projectile/target contact is a pair of faces: apart (or pulled into tension)
 each is a free surface; when they meet they become one face. Time step
@@ -78,7 +82,44 @@ def _free_left(rho, u, rho0, c):
 
 
 @jit
-def _advance(xf, xa, tau, u, m, rho0, c, contact, closed, bonded, t, t_stop, cfl,
+def _minmod(a, b):
+    if a * b <= 0.0:
+        return 0.0
+    return a if abs(a) < abs(b) else b
+
+
+@jit
+def _face_states(tau, u, m, rho0, c, body, dt, second_order, tl, ul, tr, ur):
+    """Per cell, the states at its left (tl, ul) and right (tr, ur) faces.
+
+    First order: the cell averages. Second order (MUSCL-Hancock): minmod
+    slopes of tau and u within each body (never across an interface, which
+    stays sharp), evolved half a step with the cell's own fluxes."""
+    n = tau.shape[0]
+    for i in range(n):
+        st = 0.0
+        su = 0.0
+        if second_order and 0 < i < n - 1 and body[i - 1] == body[i] == body[i + 1]:
+            st = _minmod(tau[i] - tau[i - 1], tau[i + 1] - tau[i])
+            su = _minmod(u[i] - u[i - 1], u[i + 1] - u[i])
+        t_minus, t_plus = tau[i] - 0.5 * st, tau[i] + 0.5 * st
+        if t_minus <= 0.0 or t_plus <= 0.0:
+            st, t_minus, t_plus = 0.0, tau[i], tau[i]
+        u_minus, u_plus = u[i] - 0.5 * su, u[i] + 0.5 * su
+        c2 = c[i] * c[i]
+        p_minus = c2 * (1.0 / t_minus - rho0[i])
+        p_plus = c2 * (1.0 / t_plus - rho0[i])
+        h = 0.5 * dt / m[i]
+        dtau = h * (u_plus - u_minus)
+        du = -h * (p_plus - p_minus)
+        tl[i], ul[i] = t_minus + dtau, u_minus + du
+        tr[i], ur[i] = t_plus + dtau, u_plus + du
+        if tl[i] <= 0.0 or tr[i] <= 0.0:
+            tl[i], ul[i], tr[i], ur[i] = tau[i], u[i], tau[i], u[i]
+
+
+@jit
+def _advance(xf, xa, tau, u, m, rho0, c, body, second_order, contact, closed, bonded, t, t_stop, cfl,
              gauge_cells, gauge_t, gauge_u):
     """Steps until t_stop or until the gauge buffers are full. Faces: xf[k]
     between cells k-1 and k; the contact face (index ``contact``) is xa
@@ -87,6 +128,7 @@ def _advance(xf, xa, tau, u, m, rho0, c, contact, closed, bonded, t, t_stop, cfl
     n = tau.shape[0]
     ps = np.empty(n + 1)
     us = np.empty(n + 1)
+    tl, ul, tr, ur = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     k = 0
     while t < t_stop - 1e-14 and k < gauge_t.shape[0]:
         dt = math.inf
@@ -95,19 +137,20 @@ def _advance(xf, xa, tau, u, m, rho0, c, contact, closed, bonded, t, t_stop, cfl
             if d < dt:
                 dt = d
         dt = min(cfl * dt, t_stop - t)
+        _face_states(tau, u, m, rho0, c, body, dt, second_order, tl, ul, tr, ur)
         for f in range(1, n):
-            ri, rj = 1.0 / tau[f - 1], 1.0 / tau[f]
-            ps[f], us[f] = riemann(ri, u[f - 1], rho0[f - 1], c[f - 1], rj, u[f], rho0[f], c[f])
-        ps[0], us[0] = 0.0, _free_left(1.0 / tau[0], u[0], rho0[0], c[0])
-        ps[n], us[n] = 0.0, _free_right(1.0 / tau[n - 1], u[n - 1], rho0[n - 1], c[n - 1])
+            ps[f], us[f] = riemann(1.0 / tr[f - 1], ur[f - 1], rho0[f - 1], c[f - 1],
+                                   1.0 / tl[f], ul[f], rho0[f], c[f])
+        ps[0], us[0] = 0.0, _free_left(1.0 / tl[0], ul[0], rho0[0], c[0])
+        ps[n], us[n] = 0.0, _free_right(1.0 / tr[n - 1], ur[n - 1], rho0[n - 1], c[n - 1])
         ua = us[contact]
         if contact > 0:
             if closed and not bonded and ps[contact] < 0.0:
                 closed = False  # the contact cannot hold tension: it opens
             if not closed:
                 j = contact
-                ua = _free_right(1.0 / tau[j - 1], u[j - 1], rho0[j - 1], c[j - 1])
-                us[j] = _free_left(1.0 / tau[j], u[j], rho0[j], c[j])
+                ua = _free_right(1.0 / tr[j - 1], ur[j - 1], rho0[j - 1], c[j - 1])
+                us[j] = _free_left(1.0 / tl[j], ul[j], rho0[j], c[j])
                 ps[j] = 0.0
         for i in range(n):
             right = ua if i == contact - 1 else us[i + 1]
@@ -153,13 +196,15 @@ class ReferenceResult:
         return self.x[k], self.rho[k], self.p[k], self.u[k]
 
 
-def reference(config, cells_per_length=4000, times=None, cfl=0.5, contact="free"):
+def reference(config, cells_per_length=4000, times=None, cfl=0.5, contact="free", order=2):
     """Run the Godunov reference of ``config`` to t_end; profiles at ``times``
     (default: every Config.frame_dt). ``contact="free"`` lets the projectile/
     target contact open under tension (physical); ``"bonded"`` glues it once
     closed, as SPH's kernel sum across the contact effectively does."""
     if contact not in ("free", "bonded"):
         raise ValueError(f"contact must be 'free' or 'bonded', got {contact!r}")
+    if order not in (1, 2):
+        raise ValueError(f"order must be 1 (Godunov) or 2 (MUSCL-Hancock), got {order!r}")
     xs, ms, r0s, cs, bodies = [], [], [], [], []
     edges = []
     start = 0.0
@@ -198,7 +243,8 @@ def reference(config, cells_per_length=4000, times=None, cfl=0.5, contact="free"
     buf_t, buf_u = np.empty(4096), np.empty((4096, gauge_cells.size))
     for stop in times:
         while t < stop - 1e-14:
-            t, closed, xa, k = _advance(xf, xa, tau, u, m, rho0, c, n_proj, closed, contact == "bonded",
+            t, closed, xa, k = _advance(xf, xa, tau, u, m, rho0, c, body, order == 2, n_proj, closed,
+                                        contact == "bonded",
                                         t, float(stop), cfl, gauge_cells, buf_t, buf_u)
             gauge_t.append(buf_t[:k].copy())
             gauge_u.append(buf_u[:k].copy())

@@ -61,7 +61,7 @@ def test_reference_gap_closes_at_the_right_time():
     assert ref.p[1].max() == pytest.approx(P_STAR, rel=2e-3)
 
 
-def test_reference_converges_at_first_order():
+def test_reference_converges_at_the_shock_limited_first_order():
     cfg = solver.load_case("al-glass-al")
     runs = {n: reference(cfg, n) for n in (250, 500, 1000, 2000)}
 
@@ -69,9 +69,11 @@ def test_reference_converges_at_first_order():
         return np.mean([np.abs(a.gauges[:, k] - np.interp(a.t, b.t, b.gauges[:, k])).mean() for k in range(3)])
 
     e1, e2 = l1(runs[250], runs[1000]), l1(runs[500], runs[2000])
-    # first-order Godunov: halving the cells divides the error by ~1.9-2.0 (measured 1.99)
+    # shocks limit L1 to first order: halving the cells divides the error by ~2 (measured 2.00, 1.94)
     assert e1 / e2 > 1.8
     assert e2 < 0.002
+    # MUSCL-Hancock beats plain Godunov on the same cells
+    assert l1(reference(cfg, 500, order=1), runs[2000]) > 1.3 * e2
 
 
 @pytest.mark.parametrize("case", ["al-glass-al", "al-carbon-al", "st-glass-st", "st-carbon-st"])
