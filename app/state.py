@@ -16,7 +16,6 @@ from dataclasses import replace
 import numpy as np
 import panel as pn
 import param
-from bokeh.models import ColumnDataSource, Span
 
 import solver
 from solver import PRESETS, ConfigError, Layer
@@ -26,6 +25,7 @@ from solver.kernels import KERNELS
 from solver.materials import MATERIALS
 
 from . import plots, query
+from .live import LiveFigures
 from .runner import BatchRecord, ReferenceRecord, Runner, RunRecord
 
 log = logging.getLogger(__name__)
@@ -38,7 +38,6 @@ BODY_TITLES = {"projectile": "Projectile", "layer1": "Target layer 1", "layer2":
 REAL_CASES = ["al-glass-al", "al-carbon-al", "st-glass-st", "st-carbon-st"]
 CURRENT = "current settings"
 _MATERIAL_CHOICES = ["custom"] + list(MATERIALS)
-QUANTITIES = ("rho", "p", "u")
 
 
 def _rho0(default):
@@ -117,10 +116,10 @@ class Explorer(pn.viewable.Viewer):
         self.reference_runner = Runner("sph1d-reference")
         self.twin_runner = Runner("sph1d-twin")
         self._twin = None
-        self.twin_pane = None  # built with the figures, after the parameters are set
+        self.live = None  # the figures, built once the parameters are set
+        self._xt_shown = None
         self._reference = None
         self._reference_shown = False
-        self._ref_renderers = []
         self._record = None
         self._compare = None
         self._compare_sent = -1
@@ -137,22 +136,7 @@ class Explorer(pn.viewable.Viewer):
         self.param.update(**{k: v for k, v in params.items() if k != "preset"})
         cfg = self._safe_config() or solver.load_case(preset)
         self._view_config(cfg)
-        self._build_figures(cfg)
-        self.xt_pane = pn.pane.Bokeh(self._xt_figure(None), css_classes=["sph1d-xt"])
-        self.twin_figure = plots.render(plots.profile_element("p", self._ranges))
-        self.twin_particles = ColumnDataSource(plots.empty_columns())
-        self.twin_interfaces = ColumnDataSource({"x0": [], "x1": [], "y0": [], "y1": []})
-        plots.share_source(self.twin_figure, "color", self.twin_particles)
-        plots.share_source(self.twin_figure, "x0", self.twin_interfaces)
-        twin_ref = plots.share_source(self.twin_figure, "ref_p", self.ref_profile)
-        twin_ref.visible = self.show_reference
-        self._ref_renderers.append(twin_ref)
-        self.twin_pane = pn.pane.Bokeh(self.twin_figure, visible=self.side_by_side,
-                                       css_classes=["sph1d-twin"])
-        self._xt_shown = None
-        self.compare_data = {}
-        self.compare_panes = [pn.pane.Bokeh(self._compare_figure(g), css_classes=[f"sph1d-compare-{g}"])
-                              for g in "ABC"]
+        self.live = LiveFigures(cfg, self._ranges, self.show_reference, self.side_by_side)
         if self._doc is not None and self._doc.session_context is not None:
             pn.state.on_session_destroyed(self._on_session_destroyed)
 
@@ -262,9 +246,9 @@ class Explorer(pn.viewable.Viewer):
             self.message = ""  # the error belonged to the previous settings
         self._record = self.runner.submit(RunRecord(cfg))
         self._view_config(cfg)
-        self._reset_figures(cfg)
+        self.live.reset(self._ranges)
+        self.reference_text = ""
         self._twin = None
-        self._reset_twin(cfg)
         if self.side_by_side:
             self._submit_twin(cfg)
         self._reference, self._reference_shown = None, False
@@ -289,45 +273,6 @@ class Explorer(pn.viewable.Viewer):
         self._ranges = plots.axis_ranges(cfg)
         self._labels = material_labels(cfg, np.repeat(np.arange(len(cfg.bodies)), cfg.body_counts()))
 
-    def _build_figures(self, cfg):
-        """Render the live figures once; runs only rewrite their data and ranges."""
-        self.figures = {q: plots.render(plots.profile_element(q, self._ranges)) for q in QUANTITIES}
-        for q in ("p", "u"):
-            self.figures[q].x_range = self.figures["rho"].x_range  # linked x axes
-        # one data source for the particles and one for the interfaces, shared by
-        # the three figures: one message per frame instead of six
-        self.particles = ColumnDataSource(plots.empty_columns())
-        self.interfaces = ColumnDataSource({"x0": [], "x1": [], "y0": [], "y1": []})
-        self.ref_profile = ColumnDataSource({"x": [], "ref_rho": [], "ref_p": [], "ref_u": []})
-        self._ref_renderers = []
-        for q, fig in self.figures.items():
-            plots.share_source(fig, "color", self.particles)
-            plots.share_source(fig, "x0", self.interfaces)
-            self._ref_renderers.append(plots.share_source(fig, "ref_" + q, self.ref_profile))
-        self.gauge_figure = plots.render(plots.gauge_element(cfg.gauge_names, self._ranges))
-        self._gauge_src = {g: plots.source_with(self.gauge_figure, g) for g in cfg.gauge_names}
-        self.ref_gauges = ColumnDataSource({"t": [], **{"ref_" + g: [] for g in cfg.gauge_names}})
-        self._ref_renderers += [plots.share_source(self.gauge_figure, "ref_" + g, self.ref_gauges)
-                                for g in cfg.gauge_names]
-        for r in self._ref_renderers:
-            r.visible = self.show_reference
-        self._playhead = self.gauge_figure.select_one({"type": Span})
-        self._reset_figures(cfg)
-
-    def _reset_figures(self, cfg):
-        r = self._ranges
-        for q, fig in self.figures.items():
-            fig.y_range.start, fig.y_range.end = r[q]
-        self.figures["rho"].x_range.start, self.figures["rho"].x_range.end = r["x"]
-        self.gauge_figure.x_range.start, self.gauge_figure.x_range.end = r["t"]
-        self.gauge_figure.y_range.start, self.gauge_figure.y_range.end = r["u"]
-        for g, src in self._gauge_src.items():
-            src.data = {"t": np.zeros(0), g: np.zeros(0)}
-        self._playhead.location = 0.0
-        self.ref_profile.data = {k: np.zeros(0) for k in self.ref_profile.data}
-        self.ref_gauges.data = {k: np.zeros(0) for k in self.ref_gauges.data}
-        self.reference_text = ""
-
     def tick(self):
         """Periodic callback: stream what the worker produced since the last tick."""
         now = time.perf_counter()
@@ -347,9 +292,10 @@ class Explorer(pn.viewable.Viewer):
 
     @param.depends("show_reference", watch=True)
     def _on_show_reference(self):
+        if self.live is None:
+            return
         self._write_url()
-        for r in self._ref_renderers:
-            r.visible = self.show_reference
+        self.live.set_reference_visible(self.show_reference)
         rec = self._record
         if self.show_reference and rec is not None and self._reference is None:
             self._reference = self.reference_runner.submit(ReferenceRecord(rec.config, REFERENCE_CELLS))
@@ -360,20 +306,14 @@ class Explorer(pn.viewable.Viewer):
         self._twin = self.twin_runner.submit(RunRecord(twin))
         label = f"with the new term (alpha_rho = {twin.alpha_rho:g})" if twin.density_term \
             else "standard SPH (no density term)"
-        self.twin_figure.title.text = f"pressure p, {label}"
-
-    def _reset_twin(self, cfg):
-        self.twin_particles.data = plots.empty_columns()
-        self.twin_interfaces.data = {k: np.zeros(0) for k in ("x0", "x1", "y0", "y1")}
-        self.twin_figure.x_range.start, self.twin_figure.x_range.end = self._ranges["x"]
-        self.twin_figure.y_range.start, self.twin_figure.y_range.end = self._ranges["p"]
+        self.live.twin_figure.title.text = f"pressure p, {label}"
 
     @param.depends("side_by_side", watch=True)
     def _on_side_by_side(self):
-        if self.twin_pane is None:
+        if self.live is None:
             return
         self._write_url()
-        self.twin_pane.visible = self.side_by_side
+        self.live.twin_pane.visible = self.side_by_side
         rec = self._record
         if self.side_by_side and rec is not None and self._twin is None:
             self._submit_twin(rec.config)
@@ -390,7 +330,7 @@ class Explorer(pn.viewable.Viewer):
         res = ref.result
         if not self._reference_shown:
             self._reference_shown = True
-            self.ref_gauges.data = {"t": res.t, **{"ref_" + g: res.gauge(g) for g in res.gauge_names}}
+            self.live.set_reference_gauges(res)
             self._frame_index = -1  # redraw the frame with its reference profile
         if rec.status == "done" and not self.reference_text:
             l1 = metrics.gauge_l1(rec.result, res)
@@ -406,10 +346,8 @@ class Explorer(pn.viewable.Viewer):
         cfg = rec.config
         if n > self._sent_frames:
             new = frames[self._sent_frames:n]
-            t = np.concatenate([f.gauge_t for f in new])
-            u = np.concatenate([f.gauge_u for f in new])
-            for k, g in enumerate(cfg.gauge_names):
-                self._gauge_src[g].stream({"t": t, g: u[:, k]})  # only the new rows travel
+            self.live.stream_gauges(cfg.gauge_names, np.concatenate([f.gauge_t for f in new]),
+                                    np.concatenate([f.gauge_u for f in new]))
             self._sent_frames = n
         if n:
             newest = frames[n - 1].t
@@ -423,7 +361,7 @@ class Explorer(pn.viewable.Viewer):
         self.status = self._status_text(rec)
         if rec.status == "done" and self._xt_shown is not rec:
             self._xt_shown = rec
-            self.xt_pane.object = self._xt_figure(rec)
+            self.live.show_xt(rec, self._ranges)
         if rec.status == "done" and not self.playing and self._compare is None:
             self.run_compare()  # once the first run has played, not competing with it
         if rec.status == "failed" and rec.run_id not in self._notified:
@@ -469,20 +407,16 @@ class Explorer(pn.viewable.Viewer):
             return
         self._frame_index = k
         f = frames[k]
-        self.particles.data = plots.profile_columns(f, self._labels, self._colors)
+        counts = rec.config.body_counts()
+        self.live.show(f, self._labels, self._colors, counts)
         twin = self._twin
         if twin is not None and len(twin.frames) > k:
-            g = twin.frames[k]
-            self.twin_particles.data = plots.profile_columns(g, self._labels, self._colors)
-            self.twin_interfaces.data = plots.interface_segments(g, rec.config.body_counts())
+            self.live.show_twin(twin.frames[k], self._labels, self._colors, counts)
         elif twin is not None and twin.status == "failed":
-            self.twin_figure.title.text = f"twin run stopped: {twin.error[:80]}"
+            self.live.twin_figure.title.text = f"twin run stopped: {twin.error[:80]}"
         ref = self._reference
         if self._reference_shown and ref is not None and ref.config is rec.config:
-            x, rho, p, u = ref.result.profile_at(f.t)
-            self.ref_profile.data = {"x": x, "ref_rho": rho, "ref_p": p, "ref_u": u}
-        self.interfaces.data = plots.interface_segments(f, rec.config.body_counts())
-        self._playhead.location = f.t
+            self.live.show_reference_profile(ref.result, f.t)
         self.shown_time = f"t = {f.t:.4f}"
         self.shown_frame = f
 
@@ -513,11 +447,7 @@ class Explorer(pn.viewable.Viewer):
         done = len(job.results) + len(job.errors)
         if done != self._compare_sent:
             self._compare_sent = done
-            self.compare_data = {label: (r.t, r.gauges) for label, r in job.results.items()}
-            # a new figure per update: a HoloViews overlay that grows curves in
-            # place leaves the browser without views for the new legend items
-            for g, pane in zip("ABC", self.compare_panes):
-                pane.object = self._compare_figure(g)
+            self.live.show_compare({label: (r.t, r.gauges) for label, r in job.results.items()})
             self.compare_status = f"{done} of {len(job.configs)} runs done" + (
                 "; " + "; ".join(f"{k}: {v}" for k, v in job.errors.items()) if job.errors else "")
 
@@ -569,18 +499,6 @@ class Explorer(pn.viewable.Viewer):
         self.close(remove_callback=False)
 
     # ----- views ---------------------------------------------------------------
-    def _xt_figure(self, rec):
-        frames = rec.frames if rec is not None else []
-        counts = rec.config.body_counts() if rec is not None else self._shown_config.body_counts()
-        return plots.render(plots.xt_element(frames, counts, self._ranges))
-
-    def _compare_figure(self, gauge):
-        data = self.compare_data
-        t_end = max([t[-1] for t, _ in data.values()], default=0.75)
-        k = "ABC".index(gauge)
-        curves = {lab: (t, g[:, k]) for lab, (t, g) in data.items() if g.shape[1] > k}
-        return plots.render(plots.compare_plot(curves, gauge, t_end, (-0.6, 0.6)))
-
     def __panel__(self):
         if self._layout is None:
             from .widgets import build_layout

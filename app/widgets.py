@@ -116,10 +116,11 @@ def build_layout(explorer):
     Panel 1.9 / Bokeh 3.9, the browser never reports the document ready and
     Panel then drops every update (found by bisection; see NOTES).
     """
-    figs = explorer.figures
+    live = explorer.live
+    figs = live.figures
     profiles = pn.pane.Bokeh(gridplot([[figs["rho"]], [figs["p"]], [figs["u"]]], toolbar_location="right"),
                              css_classes=["sph1d-profiles"])
-    gauge_pane = pn.pane.Bokeh(explorer.gauge_figure, css_classes=["sph1d-gauges"])
+    gauge_pane = pn.pane.Bokeh(live.gauge_figure, css_classes=["sph1d-gauges"])
     pick = pn.widgets.CheckBoxGroup.from_param(explorer.param.compare_cases, inline=True, width=620)
     go = pn.widgets.Button(name="compare", button_type="primary", width=120)
     go.on_click(explorer.run_compare)
@@ -127,10 +128,10 @@ def build_layout(explorer):
         pn.pane.Markdown("### Compare configurations\nGauge histories of several configurations, "
                          "computed in the background (the paper's Figs. 6-8 by default).", width=640),
         pick, pn.Row(go, pn.pane.Str(explorer.param.compare_status, width=500)),
-        *explorer.compare_panes)
+        *live.compare_panes)
     legend = pn.Row(pn.pane.HTML(explorer.param.legend, margin=(0, 10)),
                     pn.pane.Str(explorer.param.reference_text, css_classes=["sph1d-reference"]))
     alert = pn.pane.Alert(explorer.param.message, alert_type="warning", width=1300,
                           visible=pn.bind(bool, explorer.param.message), css_classes=["sph1d-message"])
     return pn.Column(playback(explorer), alert, legend,
-                     pn.Row(controls(explorer), profiles, pn.Column(explorer.twin_pane, gauge_pane, explorer.xt_pane, compare_block)))
+                     pn.Row(controls(explorer), profiles, pn.Column(live.twin_pane, gauge_pane, live.xt_pane, compare_block)))

@@ -20,15 +20,15 @@ def test_first_run_streams_frames_into_the_plots(explorer_factory, tick_until):
     tick_until(e, _done(e))
     rec = e._record
     assert rec.status == "done"
-    data = e.particles.data
+    data = e.live.particles.data
     assert len(data["x"]) == 440 and e.shown_frame.t == pytest.approx(0.2)
-    assert len(e._gauge_src["A"].data["t"]) == 2001
+    assert len(e.live.gauge_sources["A"].data["t"]) == 2001
     ref = solver.simulate(e.config())
     np.testing.assert_array_equal(data["p"], ref.final.p)
-    np.testing.assert_array_equal(e._gauge_src["B"].data["B"], ref.gauge("B"))
+    np.testing.assert_array_equal(e.live.gauge_sources["B"].data["B"], ref.gauge("B"))
     assert e.shown_time == "t = 0.2000"
-    assert len(e.interfaces.data["x0"]) == 3
-    assert e._playhead.location == pytest.approx(0.2)
+    assert len(e.live.interfaces.data["x0"]) == 3
+    assert e.live.playhead.location == pytest.approx(0.2)
     assert e.progress == 100 and e.status.startswith("done: 440 particles")
 
 
@@ -41,8 +41,8 @@ def test_changing_a_parameter_starts_a_new_run(explorer_factory, tick_until):
     assert e._record is not first and e._record.config.alpha_rho == 0.55
     tick_until(e, _done(e))
     ref = solver.simulate(dataclasses.replace(first.config, alpha_rho=0.55))
-    np.testing.assert_array_equal(e.particles.data["rho"], ref.final.rho)
-    assert len(e._gauge_src["C"].data["t"]) == 2001  # the old run's history was cleared
+    np.testing.assert_array_equal(e.live.particles.data["rho"], ref.final.rho)
+    assert len(e.live.gauge_sources["C"].data["t"]) == 2001  # the old run's history was cleared
 
 
 def test_change_during_a_run_cancels_it_and_drops_its_frames(explorer_factory, tick_until):
@@ -151,13 +151,13 @@ def test_compare_runs_the_four_paper_cases(explorer_factory, tick_until):
     e.run_compare()
     tick_until(e, lambda: e._compare.finished, timeout=60)
     e.tick()
-    data = e.compare_data
+    data = e.live.compare_data
     assert list(data) == ["al-glass-al", "al-carbon-al", "st-glass-st", "st-carbon-st"]
     t, g = data["st-glass-st"]
     ref = solver.simulate(solver.load_case("st-glass-st"), keep_frames=False)
     np.testing.assert_array_equal(g, ref.gauges)
     assert e.compare_status == "4 of 4 runs done"
-    assert len(e.compare_panes[1].object.renderers) == 4  # one curve per case at gauge B
+    assert len(e.live.compare_panes[1].object.renderers) == 4  # one curve per case at gauge B
 
 
 def test_scrubbing_pauses_and_shows_that_frame(explorer_factory, tick_until):
@@ -168,7 +168,7 @@ def test_scrubbing_pauses_and_shows_that_frame(explorer_factory, tick_until):
     e.time = 0.1
     assert not e.playing
     assert e.shown_frame.t == pytest.approx(0.1)
-    assert e.particles.data["u"] is not None
+    assert e.live.particles.data["u"] is not None
     e.restart_playback()
     assert e.playing and e.time == 0.0
 
@@ -179,22 +179,22 @@ def test_reference_overlay_fills_in_with_its_l1_errors(explorer_factory, tick_un
     e = explorer_factory(preset="al-glass-al", speed=2.0, show_reference=True)
     e.start()
     tick_until(e, lambda: _done(e)() and e.reference_text.startswith("L1"), timeout=60)
-    assert all(r.visible for r in e._ref_renderers)
+    assert all(r.visible for r in e.live.ref_renderers)
     ref = reference(e.config(), 1500, times=e._reference.result.times)
-    np.testing.assert_allclose(e.ref_gauges.data["ref_B"], ref.gauge("B"))
+    np.testing.assert_allclose(e.live.ref_gauges.data["ref_B"], ref.gauge("B"))
     l1 = metrics.gauge_l1(e._record.result, ref)
     assert f"u A {l1['A']:.4f}" in e.reference_text and l1["A"] < 0.01
     x, rho, p, u = ref.profile_at(e.shown_frame.t)
-    np.testing.assert_allclose(e.ref_profile.data["ref_p"], p)
+    np.testing.assert_allclose(e.live.ref_profile.data["ref_p"], p)
     e.show_reference = False
-    assert not any(r.visible for r in e._ref_renderers)
+    assert not any(r.visible for r in e.live.ref_renderers)
 
 
 def test_xt_diagram_shows_the_finished_run(explorer_factory, tick_until):
     e = explorer_factory(preset="test-case", speed=2.0)
     e.start()
     tick_until(e, _done(e))
-    fig = e.xt_pane.object
+    fig = e.live.xt_pane.object
     points = [r for r in fig.renderers if "p" in r.data_source.data]
     assert len(points) == 1 and len(points[0].data_source.data["p"]) >= 20_000
     paths = [r for r in fig.renderers if r not in points]
@@ -212,8 +212,8 @@ def test_side_by_side_shows_standard_sph_beside_the_new_term(explorer_factory, t
     tick_until(e, lambda: _done(e)() and e._twin.finished)
     e._frame_index = -1
     e.tick()
-    assert e.twin_pane.visible and "standard SPH" in e.twin_figure.title.text
+    assert e.live.twin_pane.visible and "standard SPH" in e.live.twin_figure.title.text
     standard = solver.simulate(dataclasses.replace(e.config(), density_term=False))
-    np.testing.assert_array_equal(e.twin_particles.data["p"], standard.final.p)
+    np.testing.assert_array_equal(e.live.twin_particles.data["p"], standard.final.p)
     # Fig. 3 beside Fig. 4: the overshoot only on the standard side
-    assert e.twin_particles.data["p"].max() > 1.05 * 0.64039 > 1.01 * e.particles.data["p"].max()
+    assert e.live.twin_particles.data["p"].max() > 1.05 * 0.64039 > 1.01 * e.live.particles.data["p"].max()

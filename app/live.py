@@ -1,0 +1,121 @@
+"""The explorer's Bokeh figures: built once with HoloViews (app.plots), then only
+their data sources and ranges are written, from the session's tick.
+
+A HoloViews re-render per frame costs ~200 ms here, a data write ~2 ms
+(measured); one data source shared by the density, pressure and velocity
+figures makes one message per frame instead of three.
+"""
+
+import numpy as np
+import panel as pn
+from bokeh.models import ColumnDataSource, Span
+
+from . import plots
+
+QUANTITIES = ("rho", "p", "u")
+_EMPTY_SEGMENTS = ("x0", "x1", "y0", "y1")
+
+
+def _clear(source):
+    source.data = {k: np.zeros(0) for k in source.data}
+
+
+class LiveFigures:
+    """Profiles (rho, p, u; linked x axes), gauges with playhead, the side-by-side
+    twin pressure figure, the reference overlays, the x-t diagram and the compare view."""
+
+    def __init__(self, cfg, ranges, show_reference, side_by_side):
+        self.figures = {q: plots.render(plots.profile_element(q, ranges)) for q in QUANTITIES}
+        for q in ("p", "u"):
+            self.figures[q].x_range = self.figures["rho"].x_range
+        self.particles = ColumnDataSource(plots.empty_columns())
+        self.interfaces = ColumnDataSource({k: [] for k in _EMPTY_SEGMENTS})
+        self.ref_profile = ColumnDataSource({"x": [], "ref_rho": [], "ref_p": [], "ref_u": []})
+        self.ref_renderers = []
+        for q, fig in self.figures.items():
+            plots.share_source(fig, "color", self.particles)
+            plots.share_source(fig, "x0", self.interfaces)
+            self.ref_renderers.append(plots.share_source(fig, "ref_" + q, self.ref_profile))
+
+        self.gauge_figure = plots.render(plots.gauge_element(cfg.gauge_names, ranges))
+        self.gauge_sources = {g: plots.source_with(self.gauge_figure, g) for g in cfg.gauge_names}
+        self.ref_gauges = ColumnDataSource({"t": [], **{"ref_" + g: [] for g in cfg.gauge_names}})
+        self.ref_renderers += [plots.share_source(self.gauge_figure, "ref_" + g, self.ref_gauges)
+                               for g in cfg.gauge_names]
+        self.playhead = self.gauge_figure.select_one({"type": Span})
+
+        self.twin_figure = plots.render(plots.profile_element("p", ranges))
+        self.twin_particles = ColumnDataSource(plots.empty_columns())
+        self.twin_interfaces = ColumnDataSource({k: [] for k in _EMPTY_SEGMENTS})
+        plots.share_source(self.twin_figure, "color", self.twin_particles)
+        plots.share_source(self.twin_figure, "x0", self.twin_interfaces)
+        self.ref_renderers.append(plots.share_source(self.twin_figure, "ref_p", self.ref_profile))
+        self.twin_pane = pn.pane.Bokeh(self.twin_figure, visible=side_by_side, css_classes=["sph1d-twin"])
+
+        self.xt_pane = pn.pane.Bokeh(plots.render(plots.xt_element([], cfg.body_counts(), ranges)),
+                                     css_classes=["sph1d-xt"])
+        self.compare_data = {}
+        self.compare_panes = [pn.pane.Bokeh(self._compare_figure(g), css_classes=[f"sph1d-compare-{g}"])
+                              for g in "ABC"]
+        self.set_reference_visible(show_reference)
+        self.reset(ranges)
+
+    # ----- per run ------------------------------------------------------------
+    def reset(self, ranges):
+        """A new run: its ranges, and nothing of the previous one left on screen."""
+        for q, fig in self.figures.items():
+            fig.y_range.start, fig.y_range.end = ranges[q]
+        self.figures["rho"].x_range.start, self.figures["rho"].x_range.end = ranges["x"]
+        self.gauge_figure.x_range.start, self.gauge_figure.x_range.end = ranges["t"]
+        self.gauge_figure.y_range.start, self.gauge_figure.y_range.end = ranges["u"]
+        self.twin_figure.x_range.start, self.twin_figure.x_range.end = ranges["x"]
+        self.twin_figure.y_range.start, self.twin_figure.y_range.end = ranges["p"]
+        for g, src in self.gauge_sources.items():
+            src.data = {"t": np.zeros(0), g: np.zeros(0)}
+        for src in (self.ref_profile, self.ref_gauges, self.twin_interfaces):
+            _clear(src)
+        self.twin_particles.data = plots.empty_columns()
+        self.playhead.location = 0.0
+
+    def stream_gauges(self, names, t, u):
+        """Append gauge samples: only the new rows travel to the browser."""
+        for k, g in enumerate(names):
+            self.gauge_sources[g].stream({"t": t, g: u[:, k]})
+
+    def show(self, frame, labels, colors, counts):
+        self.particles.data = plots.profile_columns(frame, labels, colors)
+        self.interfaces.data = plots.interface_segments(frame, counts)
+        self.playhead.location = frame.t
+
+    def show_twin(self, frame, labels, colors, counts):
+        self.twin_particles.data = plots.profile_columns(frame, labels, colors)
+        self.twin_interfaces.data = plots.interface_segments(frame, counts)
+
+    # ----- reference, x-t, compare ----------------------------------------------
+    def set_reference_visible(self, visible):
+        for r in self.ref_renderers:
+            r.visible = visible
+
+    def set_reference_gauges(self, ref):
+        self.ref_gauges.data = {"t": ref.t, **{"ref_" + g: ref.gauge(g) for g in ref.gauge_names}}
+
+    def show_reference_profile(self, ref, t):
+        x, rho, p, u = ref.profile_at(t)
+        self.ref_profile.data = {"x": x, "ref_rho": rho, "ref_p": p, "ref_u": u}
+
+    def show_xt(self, rec, ranges):
+        self.xt_pane.object = plots.render(plots.xt_element(rec.frames, rec.config.body_counts(), ranges))
+
+    def show_compare(self, data):
+        """New figures per update: a HoloViews overlay that grows curves in place
+        leaves the browser without views for the new legend items."""
+        self.compare_data = data
+        for g, pane in zip("ABC", self.compare_panes):
+            pane.object = self._compare_figure(g)
+
+    def _compare_figure(self, gauge):
+        data = self.compare_data
+        t_end = max([t[-1] for t, _ in data.values()], default=0.75)
+        k = "ABC".index(gauge)
+        curves = {lab: (t, g[:, k]) for lab, (t, g) in data.items() if g.shape[1] > k}
+        return plots.render(plots.compare_plot(curves, gauge, t_end, (-0.6, 0.6)))
