@@ -14,6 +14,7 @@ import time
 import numpy as np
 
 from solver import SimulationError, is_compiled, simulate
+from solver.reference import reference
 
 log = logging.getLogger(__name__)
 
@@ -82,7 +83,6 @@ class ReferenceRecord(Job):
         self.result = None
 
     def execute(self, should_stop):
-        from solver.reference import reference
         times = np.arange(0.0, self.config.t_end + 1e-12, self.config.frame_dt)
         self.result = reference(self.config, self.cells_per_length, times=times)
 

@@ -267,7 +267,6 @@ class Explorer(pn.viewable.Viewer):
             if not solver.is_compiled() else "starting..."
 
     def _view_config(self, cfg):
-        self._shown_config = cfg
         self._colors = plots.material_colors(cfg)
         self.legend = plots.legend_html(self._colors)
         self._ranges = plots.axis_ranges(cfg)
@@ -401,8 +400,7 @@ class Explorer(pn.viewable.Viewer):
         frames = rec.frames
         if not frames:
             return
-        times = [frames[0].t, frames[-1].t]
-        k = int(np.clip(round((t - times[0]) / rec.config.frame_dt), 0, len(frames) - 1))
+        k = int(np.clip(round((t - frames[0].t) / rec.config.frame_dt), 0, len(frames) - 1))
         if k == self._frame_index:
             return
         self._frame_index = k

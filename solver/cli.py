@@ -27,7 +27,7 @@ class _Parser(argparse.ArgumentParser):
         raise ConfigError(message)
 
 
-def _positive_float(text):
+def _float(text):
     try:
         return float(text)
     except ValueError:
@@ -48,22 +48,22 @@ def build_parser():
     sub.add_parser("cases", help="list the preset cases")
     run = sub.add_parser("run", help="run a preset or a TOML case file")
     run.add_argument("case", help="preset name (see 'sph1d cases') or path to a .toml case file")
-    run.add_argument("--alpha-rho", type=_positive_float, help="coefficient of the new density term")
+    run.add_argument("--alpha-rho", type=_float, help="coefficient of the new density term")
     run.add_argument("--no-density-term", action="store_true", help="standard SPH (alpha_rho = 0)")
-    run.add_argument("--gap", type=_positive_float, help="gap between projectile and target")
+    run.add_argument("--gap", type=_float, help="gap between projectile and target")
     run.add_argument("--n-per-length", type=_int, help="particles per unit length")
-    run.add_argument("--t-end", type=_positive_float, help="end time")
-    run.add_argument("--dt", type=_positive_float, help="fixed time step")
+    run.add_argument("--t-end", type=_float, help="end time")
+    run.add_argument("--dt", type=_float, help="fixed time step")
     run.add_argument("--cfl", action="store_true", help="CFL time step (eq. 19) instead of a fixed dt")
     run.add_argument("--kernel", help="gaussian, cubic, quartic, quadratic, truncated_gaussian")
     run.add_argument("--gauges-csv", metavar="PATH", help="write the gauge histories (t,A,B,C,...)")
     run.add_argument("--profiles-csv", metavar="PATH", help="write x,rho,p,u,h,material at --at")
-    run.add_argument("--at", type=_positive_float, metavar="T", help="time of the profiles")
+    run.add_argument("--at", type=_float, metavar="T", help="time of the profiles")
     run.add_argument("--quiet", action="store_true", help="no progress bar and no summary")
     cmp_ = sub.add_parser("compare", help="error table of SPH (with and without the new term) "
                           "against the Godunov reference")
     cmp_.add_argument("case", help="preset name or .toml case file")
-    cmp_.add_argument("--at", type=_positive_float, default=0.2,
+    cmp_.add_argument("--at", type=_float, default=0.2,
                       help="time of the profile measures (default 0.2, the paper's figures)")
     cmp_.add_argument("--cells", type=_int, default=4000, help="reference cells per unit length")
     cmp_.add_argument("--n-per-length", type=_int, help="SPH particles per unit length")
