@@ -63,14 +63,19 @@ def test_reference_gap_closes_at_the_right_time():
 
 def test_reference_converges_at_the_shock_limited_first_order():
     cfg = solver.load_case("al-glass-al")
-    runs = {n: reference(cfg, n) for n in (250, 500, 1000, 2000)}
+    runs = {n: reference(cfg, n) for n in (250, 500, 1000, 2000, 4000)}
 
     def l1(a, b):
         return np.mean([np.abs(a.gauges[:, k] - np.interp(a.t, b.t, b.gauges[:, k])).mean() for k in range(3)])
 
+    # Halving the cells at least halves the error against one run 4x finer than the finer
+    # grid (measured 2.31 and 2.23; exact first order would give 7/3 = 2.33).
+    assert l1(runs[250], runs[2000]) / l1(runs[500], runs[2000]) >= 2.0
+    assert l1(runs[500], runs[4000]) / l1(runs[1000], runs[4000]) >= 2.0
+    # Each grid against its own 4x finer run: shocks cap L1 at first order, so this
+    # ratio sits at the limit of 2 (measured 2.00, 1.94) rather than above it.
     e1, e2 = l1(runs[250], runs[1000]), l1(runs[500], runs[2000])
-    # shocks limit L1 to first order: halving the cells divides the error by ~2 (measured 2.00, 1.94)
-    assert e1 / e2 > 1.8
+    assert e1 / e2 > 1.85
     assert e2 < 0.002
     # MUSCL-Hancock beats plain Godunov on the same cells
     assert l1(reference(cfg, 500, order=1), runs[2000]) > 1.3 * e2
