@@ -5,6 +5,8 @@
               [--t-end T] [--dt DT] [--gauges-csv PATH] [--profiles-csv PATH --at T]
     sph1d compare CASE_OR_TOML [--at T] [--cells N]
     sph1d figures --out DIR [--cells N]
+    sph1d study FILE.toml --out PATH.nc|PATH.zarr [--workers N | --scheduler ADDR] [--batch-size B]
+    sph1d calibrate CASE --out PATH.nc [--gaps G,G,...] [--alphas A0:A1:STEP] [--tol 0.02]
 
 Every error is one line on stderr and a non-zero exit: 2 for bad input,
 1 for an unstable run, 130 when interrupted.
@@ -67,10 +69,117 @@ def build_parser():
                       help="time of the profile measures (default 0.2, the paper's figures)")
     cmp_.add_argument("--cells", type=_int, default=4000, help="reference cells per unit length")
     cmp_.add_argument("--n-per-length", type=_int, help="SPH particles per unit length")
+    st = sub.add_parser("study", help="run a parameter study (TOML study file) on dask; see README")
+    st.add_argument("file", help="study file (.toml)")
+    _cluster_args(st)
+    cal = sub.add_parser("calibrate", help="find alpha_rho* (smallest alpha_rho with overshoot and blips "
+                         "under --tol), per gap")
+    cal.add_argument("case", help="preset name or .toml case file")
+    cal.add_argument("--gaps", type=_floats, help="comma-separated gaps (default: the case's own gap)")
+    cal.add_argument("--alphas", type=_alpha_range, default=_alpha_range("0:1.5:0.05"),
+                     help="alpha_rho grid START:STOP:STEP (default 0:1.5:0.05)")
+    cal.add_argument("--tol", type=_float, default=0.02, help="tolerance on overshoot and blips, of p*")
+    cal.add_argument("--after", type=_float, default=0.2, help="profile time after contact (default 0.2)")
+    cal.add_argument("--cells", type=_int, default=4000, help="reference cells per unit length")
+    cal.add_argument("--n-per-length", type=_int, help="SPH particles per unit length")
+    _cluster_args(cal)
     figs = sub.add_parser("figures", help="regenerate the paper's Figs. 3-8 (PNG + CSV) with the reference")
     figs.add_argument("--out", required=True, metavar="DIR", help="output folder (created)")
     figs.add_argument("--cells", type=_int, default=4000, help="reference cells per unit length")
     return parser
+
+
+def _floats(text):
+    try:
+        return [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a comma-separated list of numbers: {text!r}") from None
+
+
+def _alpha_range(text):
+    try:
+        lo, hi, step = (float(v) for v in text.split(":"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"write START:STOP:STEP, got {text!r}") from None
+    if not (0 <= lo < hi <= 10 and 0 < step <= hi - lo):
+        raise argparse.ArgumentTypeError(f"need 0 <= START < STOP <= 10 and 0 < STEP <= STOP - START, got {text!r}")
+    return [round(v, 10) for v in np.arange(lo, hi + step / 2, step)]
+
+
+def _cluster_args(p):
+    p.add_argument("--out", required=True, metavar="PATH", help="result file: .nc (NetCDF) or .zarr (Zarr)")
+    where = p.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=_int, help="local worker processes (default: one per core)")
+    where.add_argument("--scheduler", metavar="ADDR", help="a running dask scheduler, e.g. tcp://host:8786")
+    p.add_argument("--batch-size", type=_int, help="runs per dask task (default: about 8 tasks per worker)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar and no summary")
+
+
+def _execute(study, args):
+    """Run ``study`` with resume through ``OUT.journal``; write the Dataset to --out."""
+    import os
+    from .study import run_study, save, status_counts, to_dataset
+    from .study.dataset import _engine
+    from .study.measure import STATUS_NAMES
+    _engine(args.out)  # refuse a bad suffix before any work
+    if args.workers is not None and not 1 <= args.workers <= 256:
+        raise ConfigError(f"--workers must be in [1, 256], got {args.workers}")
+    if args.batch_size is not None and not 1 <= args.batch_size <= 10_000:
+        raise ConfigError(f"--batch-size must be in [1, 10000], got {args.batch_size}")
+    journal = os.fspath(args.out).rstrip("/") + ".journal"
+    total = int(np.prod(study.shape))
+    bar = None
+    if not args.quiet and sys.stderr.isatty():
+        from tqdm import tqdm
+        bar = tqdm(total=total, unit="run")
+    try:
+        outcome = run_study(study, workers=args.workers, scheduler=args.scheduler, batch_size=args.batch_size,
+                            journal=journal, on_result=(lambda *a: bar.update()) if bar else None)
+    except OSError as e:  # a scheduler that does not answer
+        raise ConfigError(f"cannot reach the dask scheduler {args.scheduler}: {e}") from None
+    finally:
+        if bar is not None:
+            bar.close()
+    ds = to_dataset(outcome)
+    save(ds, args.out)
+    counts = status_counts(outcome)
+    if counts.get(-1, 0) == 0:
+        os.remove(journal)
+    if not args.quiet:
+        rate = outcome.ran / outcome.wall_time if outcome.wall_time else float("nan")
+        print(f"{total} points: " + ", ".join(f"{n} {STATUS_NAMES[s]}" for s, n in sorted(counts.items()))
+              + f"; {outcome.ran} run now ({rate:.1f} runs/s on {outcome.workers} workers), "
+              f"{outcome.resumed} resumed -> {args.out}")
+        for i, (s, msg, _, _) in sorted(outcome.records.items()):
+            if s != 0:
+                print(f"  point {i}: {msg.splitlines()[0][:160]}")
+    return ds, counts
+
+
+def _study(args):
+    from .study import load_study
+    _, counts = _execute(load_study(args.file), args)
+    return 0 if counts.get(-1, 0) == 0 else 1
+
+
+def _calibrate(args):
+    from .study.calibrate import alpha_star, calibration_study
+    if not 0 < args.tol < 1:
+        raise ConfigError(f"--tol must be in (0, 1), got {args.tol}")
+    config = load_case(args.case)
+    if args.n_per_length is not None:
+        config = dataclasses.replace(config, n_per_length=args.n_per_length)
+    study = calibration_study(config, args.alphas, args.gaps, after=args.after, reference_cells=args.cells)
+    ds, counts = _execute(study, args)
+    star = alpha_star(ds, args.tol)
+    print(f"alpha_rho* (smallest alpha_rho with |impact overshoot| and interface blips <= {args.tol:g} p*, "
+          f"{args.after:g} after contact):")
+    for g in (star.gap.values if "gap" in star.dims else [config.gap]):
+        s = star.sel(gap=g) if "gap" in star.dims else star
+        flag = "" if bool(s.met) else "  (tolerance not reached: best on the grid)"
+        print(f"  gap = {float(g):<8g} alpha_rho* = {float(s.alpha_star):.3f}   overshoot {float(s.overshoot):+.4f}"
+              f"   blip {float(s.blip):.4f}{flag}")
+    return 0 if counts.get(-1, 0) == 0 else 1
 
 
 def _figures(args):
@@ -175,6 +284,10 @@ def main(argv=None):
             return _compare(args)
         if args.command == "figures":
             return _figures(args)
+        if args.command == "study":
+            return _study(args)
+        if args.command == "calibrate":
+            return _calibrate(args)
         return _run(args)
     except ConfigError as exc:
         print(f"sph1d: error: {exc}", file=sys.stderr)
