@@ -50,7 +50,8 @@ class LiveFigures:
         plots.share_source(self.twin_figure, "color", self.twin_particles)
         plots.share_source(self.twin_figure, "x0", self.twin_interfaces)
         self.ref_renderers.append(plots.share_source(self.twin_figure, "ref_p", self.ref_profile))
-        self.twin_pane = pn.pane.Bokeh(self.twin_figure, visible=side_by_side, css_classes=["sph1d-twin"])
+        self.twin_pane = pn.pane.Bokeh(self.twin_figure, css_classes=["sph1d-twin"])
+        self.set_twin_visible(side_by_side)
 
         self.xt_pane = pn.pane.Bokeh(plots.render(plots.xt_element([], cfg.body_counts(), ranges)),
                                      css_classes=["sph1d-xt"])
@@ -92,6 +93,10 @@ class LiveFigures:
         self.twin_interfaces.data = plots.interface_segments(frame, counts)
 
     # ----- reference, x-t, compare ----------------------------------------------
+    def set_twin_visible(self, visible):
+        """The pane's own flag does not hide a Bokeh figure: set the figure's too."""
+        self.twin_pane.visible = self.twin_figure.visible = bool(visible)
+
     def set_reference_visible(self, visible):
         for r in self.ref_renderers:
             r.visible = visible

@@ -114,6 +114,29 @@ class BatchRecord(Job):
         return (len(self.results) + len(self.errors)) / max(1, len(self.configs))
 
 
+class StudyRecord(Job):
+    """A parameter study (solver.study) on the shared dask client; results as they come."""
+
+    def __init__(self, study, client_factory):
+        super().__init__()
+        self.study = study
+        self.client_factory = client_factory
+        self.total = int(np.prod(study.shape))
+        self.results = []  # (index, status, values), appended from this thread only
+        self.outcome = None
+
+    def execute(self, should_stop):
+        from solver.study import run_study
+        self.status = "running"
+        self.outcome = run_study(self.study, client=self.client_factory(), batch_size=1,
+                                 on_result=lambda i, s, v: self.results.append((i, s, v)),
+                                 should_stop=should_stop)
+
+    @property
+    def progress(self):
+        return len(self.results) / max(1, self.total)
+
+
 class Runner:
     """A daemon worker thread, started on the first submit, that runs the newest job.
 

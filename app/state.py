@@ -27,6 +27,7 @@ from solver.materials import MATERIALS
 from . import plots, query
 from .live import LiveFigures
 from .runner import BatchRecord, ReferenceRecord, Runner, RunRecord
+from .study_view import StudyView
 
 log = logging.getLogger(__name__)
 
@@ -137,6 +138,7 @@ class Explorer(pn.viewable.Viewer):
         cfg = self._safe_config() or solver.load_case(preset)
         self._view_config(cfg)
         self.live = LiveFigures(cfg, self._ranges, self.show_reference, self.side_by_side)
+        self.study = StudyView(self)
         if self._doc is not None and self._doc.session_context is not None:
             pn.state.on_session_destroyed(self._on_session_destroyed)
 
@@ -283,6 +285,7 @@ class Explorer(pn.viewable.Viewer):
         try:
             self._tick_run(wall)
             self._tick_compare()
+            self.study.tick()
         except Exception:  # never let a display bug kill the session's callback
             log.exception("tick failed")
         finally:
@@ -312,7 +315,7 @@ class Explorer(pn.viewable.Viewer):
         if self.live is None:
             return
         self._write_url()
-        self.live.twin_pane.visible = self.side_by_side
+        self.live.set_twin_visible(self.side_by_side)
         rec = self._record
         if self.side_by_side and rec is not None and self._twin is None:
             self._submit_twin(rec.config)
@@ -490,6 +493,7 @@ class Explorer(pn.viewable.Viewer):
         self.compare_runner.close()
         self.reference_runner.close()
         self.twin_runner.close()
+        self.study.close()
 
     def _on_session_destroyed(self, session_context):
         # the document drops its callbacks itself; removing one here, while it

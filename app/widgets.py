@@ -2,7 +2,6 @@
 
 import panel as pn
 import param
-from bokeh.layouts import gridplot
 
 from solver import DESCRIPTIONS
 from solver.materials import MATERIALS
@@ -118,8 +117,8 @@ def build_layout(explorer):
     """
     live = explorer.live
     figs = live.figures
-    profiles = pn.pane.Bokeh(gridplot([[figs["rho"]], [figs["p"]], [figs["u"]]], toolbar_location="right"),
-                             css_classes=["sph1d-profiles"])
+    profiles = pn.Column(*(pn.pane.Bokeh(figs[q], margin=(0, 5)) for q in ("rho", "p", "u")),
+                         css_classes=["sph1d-profiles"])
     gauge_pane = pn.pane.Bokeh(live.gauge_figure, css_classes=["sph1d-gauges"])
     pick = pn.widgets.CheckBoxGroup.from_param(explorer.param.compare_cases, inline=True, width=620)
     go = pn.widgets.Button(name="compare", button_type="primary", width=120)
@@ -133,5 +132,9 @@ def build_layout(explorer):
                     pn.pane.Str(explorer.param.reference_text, css_classes=["sph1d-reference"]))
     alert = pn.pane.Alert(explorer.param.message, alert_type="warning", width=1300,
                           visible=pn.bind(bool, explorer.param.message), css_classes=["sph1d-message"])
-    return pn.Column(playback(explorer), alert, legend,
-                     pn.Row(controls(explorer), profiles, pn.Column(live.twin_pane, gauge_pane, live.xt_pane, compare_block)))
+    main = pn.Column(playback(explorer), alert, legend,
+                     pn.Row(controls(explorer), profiles, pn.Column(live.twin_pane, gauge_pane, live.xt_pane,
+                                                                    compare_block)))
+    tabs = pn.Tabs(("Explorer", main), ("Study", explorer.study.panel()), css_classes=["sph1d-tabs"])
+    explorer.study.tabs = tabs  # a clicked map cell switches back to the explorer
+    return tabs

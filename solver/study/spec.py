@@ -4,6 +4,7 @@ A study file (TOML)::
 
     [study]
     case = "al-glass-al"        # a preset or a case file; or an inline [case] table
+    set = { t_end = 1.2 }       # optional: fields changed on the base case (same names as axes)
     sampling = "grid"           # "grid": every combination; "lhs": Latin hypercube
     samples = 200               # lhs only: number of points
     seed = 0                    # lhs only
@@ -60,7 +61,7 @@ REFERENCE_METRICS = ("l1_error", "interface_blip")
 _BODY_FIELDS = ("rho0", "ca", "thickness")
 _SCALARS = tuple(f.name for f in dataclasses.fields(Config)
                  if f.name not in ("name", "projectile", "layers", "projectile_velocity", "target_velocity"))
-_STUDY_KEYS = {"case", "sampling", "samples", "seed", "metrics", "reference_cells", "at", "at_from_contact"}
+_STUDY_KEYS = {"case", "set", "sampling", "samples", "seed", "metrics", "reference_cells", "at", "at_from_contact"}
 MAX_POINTS = 100_000
 
 
@@ -100,7 +101,7 @@ def check_field(config, field):
     if "." in field:
         _layer_index(config, field)
     elif field not in _SCALARS and field != "impact_speed":
-        raise ConfigError(f"unknown axis field {field!r}; choose a Config field ({', '.join(_SCALARS)}), "
+        raise ConfigError(f"unknown field {field!r}; choose a Config field ({', '.join(_SCALARS)}), "
                           "impact_speed, projectile.X or layerK.X")
 
 
@@ -275,7 +276,7 @@ def _axis(table, sampling, where):
         raise ConfigError(f"{where}: start and stop must be numbers") from None
     if not isinstance(num, int) or isinstance(num, bool) or not (1 <= num <= MAX_POINTS):
         raise ConfigError(f"{where}.num must be a whole number in [1, {MAX_POINTS}]")
-    return Axis(field, tuple(float(v) for v in np.linspace(start, stop, num)))
+    return Axis(field, tuple(float(v) for v in np.round(np.linspace(start, stop, num), 12)))
 
 
 def study_from_dict(data, base=None):
@@ -300,6 +301,12 @@ def study_from_dict(data, base=None):
             base = load_case(study["case"])
         else:
             raise ConfigError("no base case: set [study] case = \"NAME\" or add a [case] table")
+    changes = study.get("set", {})
+    if not isinstance(changes, dict):
+        raise ConfigError("[study] set must be a table, e.g. set = { t_end = 1.5 }")
+    for field, value in changes.items():
+        check_field(base, field)
+        base = apply(base, field, value)
     sampling = study.get("sampling", "grid")
     axes = data.get("axis", [])
     if not isinstance(axes, list):

@@ -15,6 +15,9 @@ CDS = """(cols) => { for (const m of Bokeh.documents[0].all_models) {
 SLIDER = """(title) => { for (const m of Bokeh.documents[0].all_models) {
   if (m.title === title && 'value' in m) return m.value; } return null; }"""
 
+SLIDERS = """(title) => Array.from(Bokeh.documents[0].all_models).filter((m) => m.title === title && 'value' in m)
+  .map((m) => m.value)"""
+
 
 def wait_for(page, predicate, timeout=30.0, step=0.1):
     import time
@@ -90,3 +93,30 @@ def test_bad_url_values_are_refused_with_a_message(page, server):
     wait_for(page, lambda: page.locator("text=refused").count() > 0, timeout=20)
     assert page.evaluate(SLIDER, "alpha_rho") == pytest.approx(0.3)
     assert page.evaluate(SLIDER, "gap") == pytest.approx(0.0)
+
+
+MAP_POINT = """(xy) => { for (const root of Object.values(Bokeh.index)) {
+    const v = root.owner.query_one((v) => v.model.type == 'Figure' && v.model.title != null
+                                         && v.model.title.text.includes(' over '));
+    if (v) { const r = v.canvas_view.el.getBoundingClientRect();
+      return [r.left + v.frame.x_scale.compute(xy[0]), r.top + v.frame.y_scale.compute(xy[1])]; } }
+  return null; }"""
+
+
+def test_study_tab_fills_the_map_and_a_click_loads_the_cell(page, server):
+    open_page(page, f"{server}/explorer?preset=al-glass-al&n_per_length=100")
+    page.get_by_text("Study", exact=True).click()
+    page.get_by_role("button", name="run study").click()
+    page.wait_for_selector("text=36 points done", timeout=120_000)
+    cells = page.evaluate(CDS, ["x", "y", "value", "status"])
+    assert len(cells["value"]) == 36 and set(cells["status"]) == {"ok"}
+    # the heavier the middle layer, the more reaches gauge C: the map is not flat
+    assert max(cells["value"]) - min(cells["value"]) > 0.01
+    x, y = page.evaluate(MAP_POINT, [0.68, 5.2])  # cell rho0 = 0.68, Ca = 5.2 of the 6 x 6 grid
+    page.mouse.click(x, y)
+    wait_for(page, lambda: "rho0_layer2=0.68" in page.url and "ca_layer2=5.2" in page.url)
+    # the four bodies' sliders, projectile first: only the middle layer's moved
+    assert page.evaluate(SLIDERS, "density rho0") == pytest.approx([1.0, 1.0, 0.68, 1.0])
+    assert page.evaluate(SLIDERS, "Cauchy number Ca") == pytest.approx([3.7, 3.7, 5.2, 3.7])
+    assert page.errors == [], page.errors
+    assert page.blocked == [], page.blocked

@@ -133,7 +133,9 @@ def _study(text, tmp_path):
 @pytest.mark.parametrize("text, message", [
     ('[study]\ncase = "test-case"\n', "at least one"),
     ('[study]\ncase = "test-case"\ncolour = 1\n[[axis]]\nfield = "gap"\nvalues = [0.0]\n', "unknown key 'colour'"),
-    ('[study]\ncase = "test-case"\n[[axis]]\nfield = "speed"\nvalues = [1.0]\n', "unknown axis field 'speed'"),
+    ('[study]\ncase = "test-case"\n[[axis]]\nfield = "speed"\nvalues = [1.0]\n', "unknown field 'speed'"),
+    ('[study]\ncase = "test-case"\nset = { colour = 1 }\n[[axis]]\nfield = "gap"\nvalues = [0.0]\n', "unknown field 'colour'"),
+    ('[study]\ncase = "test-case"\nset = { t_end = -1 }\n[[axis]]\nfield = "gap"\nvalues = [0.0]\n', "t_end"),
     ('[study]\ncase = "test-case"\n[[axis]]\nfield = "layer7.ca"\nvalues = [1.0]\n', "layers 1 to 3"),
     ('[study]\ncase = "test-case"\n[[axis]]\nfield = "layer1.colour"\nvalues = [1.0]\n', "rho0, ca, thickness"),
     ('[study]\ncase = "test-case"\n[[axis]]\nfield = "layer2.rho0"\nvalues = [-1.0]\n', "layer2.rho0 = -1.0: target.layers"),
@@ -152,6 +154,12 @@ def test_bad_study_files_are_refused_in_one_line(tmp_path, text, message, capsys
     assert main(["study", str(path), "--out", str(tmp_path / "o.nc")]) == 2
     err = capsys.readouterr().err
     assert err.startswith("sph1d: error:") and err.count("\n") == 1
+
+
+def test_set_changes_the_base_case(tmp_path):
+    study = load_study(_study('[study]\ncase = "test-case"\nset = { t_end = 0.1, "layer2.ca" = 0.5 }\n'
+                              '[[axis]]\nfield = "gap"\nvalues = [0.0]\n', tmp_path))
+    assert study.base.t_end == 0.1 and study.base.layers[1].ca == 0.5 and study.base.layers[0].ca == 1.0
 
 
 def test_cli_study_writes_zarr_with_a_summary(tmp_path, capsys):

@@ -1,0 +1,280 @@
+"""The Study tab: a map of one metric over two axes of the explorer's current case.
+
+The study runs on dask (solver.study) in the session's own worker thread,
+point by point, so the map fills in as results arrive; hovering a cell shows
+its values, clicking it loads that configuration into the explorer. One
+dask client serves the whole server process: a threaded LocalCluster, or the
+scheduler named by the environment variable SPH1D_SCHEDULER.
+"""
+
+import logging
+import os
+import threading
+
+import numpy as np
+import panel as pn
+import param
+from bokeh.models import ColorBar, ColumnDataSource, HoverTool, LinearColorMapper, TapTool
+from bokeh.palettes import Viridis256
+from bokeh.plotting import figure
+
+from solver import ConfigError
+from solver.study import Axis, Study
+from solver.study.measure import STATUS_NAMES
+
+from .runner import Runner, StudyRecord
+
+log = logging.getLogger(__name__)
+
+#: study field -> explorer parameter it loads into
+AXES = {"alpha_rho": "alpha_rho", "gap": "gap", "n_per_length": "n_per_length",
+        **{f"{b}.{k}": f"{k}_{b}" for b in ("projectile", "layer1", "layer2", "layer3") for k in ("rho0", "ca")}}
+METRICS = {"peak velocity": "peak_velocity", "final velocity": "final_velocity",
+           "shock arrival time": "arrival_time", "shock rise time": "rise_time",
+           "transmitted impulse": "transmitted_impulse", "impact overshoot": "impact_overshoot"}
+PER_GAUGE = {"peak_velocity", "final_velocity", "arrival_time", "rise_time"}
+MAX_SIDE = 16
+
+_client_lock = threading.Lock()
+_client = None
+
+
+def shared_client():
+    """The server process's dask client, made on first use."""
+    global _client
+    with _client_lock:
+        if _client is None:
+            from dask.distributed import Client, LocalCluster
+            address = os.environ.get("SPH1D_SCHEDULER")
+            if address:
+                _client = Client(address, timeout="10s")
+            else:
+                cluster = LocalCluster(processes=False, n_workers=1, threads_per_worker=os.cpu_count() or 1,
+                                       dashboard_address=None, silence_logs=logging.ERROR)
+                _client = Client(cluster)
+        return _client
+
+
+class StudyView(param.Parameterized):
+    """State of the Study tab for one session (tested without a browser)."""
+
+    x_field = param.Selector(default="layer2.rho0", objects=list(AXES), doc="horizontal axis")
+    x_low = param.Number(0.2, doc="first value on the horizontal axis")
+    x_high = param.Number(1.0, doc="last value on the horizontal axis")
+    y_field = param.Selector(default="layer2.ca", objects=list(AXES), doc="vertical axis")
+    y_low = param.Number(1.0)
+    y_high = param.Number(8.0)
+    side = param.Integer(6, bounds=(2, MAX_SIDE), doc="points per axis")
+    metric = param.Selector(default="peak velocity", objects=list(METRICS))
+    gauge = param.Selector(default="C", objects=["A", "B", "C"])
+    progress = param.Integer(0, bounds=(0, 100))
+    status = param.String("")
+
+    def __init__(self, explorer, **params):
+        super().__init__(**params)
+        self.explorer = explorer
+        self.tabs = None
+        self.runner = Runner("sph1d-study")
+        self.job = None
+        self._seen = 0
+        self._values = {}  # flat index -> (status, values)
+        self._coords = (np.zeros(0), np.zeros(0))
+        self._reset = None  # the new map's layout, drawn by the next tick
+        self.source = ColumnDataSource(self._empty())
+        self.mapper = LinearColorMapper(palette=Viridis256, nan_color="#dddddd")
+        self.figure = self._figure()
+        self.source.selected.on_change("indices", self._on_tap)
+
+    # ----- the map -----------------------------------------------------------
+    @staticmethod
+    def _empty():
+        return {k: [] for k in ("x", "y", "w", "h", "value", "status", "i")}
+
+    def _figure(self):
+        fig = figure(width=620, height=480, tools="hover,tap,save,reset", toolbar_location="right",
+                     title="Study: choose two axes and a metric, then run", output_backend="canvas")
+        fig.rect("x", "y", "w", "h", source=self.source, line_color=None,
+                 fill_color={"field": "value", "transform": self.mapper},
+                 nonselection_fill_alpha=1.0, selection_line_color="red", selection_line_width=2)
+        fig.add_layout(ColorBar(color_mapper=self.mapper, width=12), "right")
+        hover = fig.select_one(HoverTool)
+        hover.tooltips = [("x", "@x{0.000}"), ("y", "@y{0.000}"), ("value", "@value{0.0000}"),
+                          ("run", "@status")]
+        fig.select_one(TapTool).behavior = "select"
+        return fig
+
+    def _axis_values(self, field, low, high):
+        if field == "n_per_length":
+            return np.unique(np.round(np.linspace(low, high, self.side)).astype(int))
+        return np.round(np.linspace(low, high, self.side), 10)  # 0.68, not 0.6799999999999999
+
+    def _check(self, field, low, high):
+        bounds = self.explorer.param[AXES[field]].bounds
+        if not (np.isfinite(low) and np.isfinite(high) and low < high):
+            raise ConfigError(f"{field}: the first value must be below the last")
+        if bounds and (low < bounds[0] or high > bounds[1]):
+            raise ConfigError(f"{field} must stay within [{bounds[0]:g}, {bounds[1]:g}]")
+
+    def build(self):
+        """The Study for the current explorer settings and tab controls (ConfigError if refused)."""
+        if self.x_field == self.y_field:
+            raise ConfigError("choose two different axes")
+        self._check(self.x_field, self.x_low, self.x_high)
+        self._check(self.y_field, self.y_low, self.y_high)
+        base = self.explorer.config()
+        xs = self._axis_values(self.x_field, self.x_low, self.x_high)
+        ys = self._axis_values(self.y_field, self.y_low, self.y_high)
+        return Study(base, (Axis(self.y_field, tuple(ys.tolist())), Axis(self.x_field, tuple(xs.tolist()))),
+                     metrics=tuple(METRICS.values()))
+
+    def launch(self, *_):
+        """Start (or restart) the study in the background; the map empties."""
+        try:
+            study = self.build()
+        except ConfigError as exc:
+            self.status = f"Study refused: {exc}"
+            return None
+        ys, xs = (np.asarray(a.values, dtype=float) for a in study.axes)
+        self._coords = (xs, ys)
+        self._values, self._seen = {}, 0
+        self.gauge_names = study.base.gauge_names
+        self.job = self.runner.submit(StudyRecord(study, shared_client))
+        dx = np.diff(xs).min() if xs.size > 1 else 1.0
+        dy = np.diff(ys).min() if ys.size > 1 else 1.0
+        X, Y = np.meshgrid(xs, ys)  # row-major over (y, x): flat index i = iy * nx + ix
+        n = X.size
+        # the figure changes go out from the next tick: changes made to Bokeh models
+        # inside a widget callback did not always reach the browser (Panel 1.9)
+        self._reset = ({"x": X.ravel(), "y": Y.ravel(), "w": np.full(n, dx), "h": np.full(n, dy),
+                        "value": np.full(n, np.nan), "status": ["queued"] * n, "i": np.arange(n)},
+                       (xs[0] - dx / 2, xs[-1] + dx / 2), (ys[0] - dy / 2, ys[-1] + dy / 2),
+                       (self.x_field, self.y_field))
+        self.status = f"running {n} points on dask..."
+        self.progress = 0
+        return self.job
+
+    def _apply_reset(self):
+        data, (x0, x1), (y0, y1), (xl, yl) = self._reset
+        self._reset = None
+        self.source.selected.indices = []
+        self.source.data = data
+        self.figure.xaxis.axis_label, self.figure.yaxis.axis_label = xl, yl
+        self.figure.x_range.start, self.figure.x_range.end = x0, x1
+        self.figure.y_range.start, self.figure.y_range.end = y0, y1
+        self._set_title()
+
+    def _set_title(self):
+        g = f" at gauge {self.gauge}" if METRICS[self.metric] in PER_GAUGE else ""
+        self.figure.title.text = f"{self.metric}{g} over {self.x_field} x {self.y_field}"
+
+    def _value(self, values):
+        m = METRICS[self.metric]
+        v = values.get(m)
+        if v is None:
+            return np.nan
+        if m in PER_GAUGE:
+            k = list(self.gauge_names).index(self.gauge) if self.gauge in self.gauge_names else -1
+            return v[k]
+        return v
+
+    def _redraw(self):
+        if self._reset is not None:
+            return  # the tick draws the new map first
+        n = len(self.source.data["i"])
+        value = np.full(n, np.nan)
+        status = ["queued"] * n
+        for i, (s, values) in self._values.items():
+            value[i] = self._value(values) if s == 0 else np.nan
+            status[i] = STATUS_NAMES.get(s, str(s))
+        self.source.data.update(value=value, status=status)
+        finite = value[np.isfinite(value)]
+        if finite.size:
+            lo, hi = float(finite.min()), float(finite.max())
+            self.mapper.low, self.mapper.high = lo, hi if hi > lo else lo + 1e-12
+
+    @param.depends("metric", "gauge", watch=True)
+    def _on_metric(self):
+        self._set_title()
+        if self._values:
+            self._redraw()
+
+    def tick(self):
+        """From the session's periodic callback: move new results onto the map."""
+        job = self.job
+        if job is None:
+            return
+        if self._reset is not None:
+            self._apply_reset()
+        new = job.results[self._seen:]
+        if new:
+            self._seen += len(new)
+            for i, s, values in new:
+                self._values[i] = (s, values)
+            self._redraw()
+            self.progress = int(100 * len(self._values) / job.total)
+        if job.finished and self.status.startswith("running"):
+            bad = sum(1 for s, _ in self._values.values() if s != 0)
+            if job.status == "failed":
+                self.status = f"Study failed: {job.error}"
+            elif job.status == "cancelled":
+                self.status = f"stopped after {len(self._values)} of {job.total} points"
+            else:
+                self.status = f"{job.total} points done" + (f", {bad} unstable (grey)" if bad else "") + \
+                    "; click a cell to load it into the explorer"
+        elif new:
+            self.status = f"running: {len(self._values)} of {job.total} points"
+
+    # ----- click a cell ------------------------------------------------------------
+    def _on_tap(self, attr, old, new):
+        if new:
+            self.load_cell(int(new[0]))
+
+    def load_cell(self, i):
+        """Put the configuration of map cell ``i`` into the explorer's controls."""
+        xs, ys = self._coords
+        if not (0 <= i < xs.size * ys.size):
+            return
+        iy, ix = divmod(i, xs.size)
+        updates = {}
+        for field, v in ((self.x_field, xs[ix]), (self.y_field, ys[iy])):
+            name = AXES[field]
+            if "." in field:
+                updates[f"material_{field.split('.')[0]}"] = "custom"
+            updates[name] = int(round(v)) if name == "n_per_length" else float(v)
+        self.explorer.param.update(**updates)
+        if self.tabs is not None:
+            self.tabs.active = 0
+        self.status = "loaded " + ", ".join(f"{f} = {v:g}" for f, v in
+                                            ((self.x_field, xs[ix]), (self.y_field, ys[iy]))) + " into the explorer"
+        return updates
+
+    def stop(self, *_):
+        self.runner.cancel()
+
+    def close(self):
+        self.runner.close()
+
+    def panel(self):
+        """The tab's layout."""
+        def sel(name, label):
+            return pn.widgets.Select.from_param(self.param[name], name=label, width=140)
+
+        def num(name, label):
+            return pn.widgets.FloatInput.from_param(self.param[name], name=label, width=95)
+
+        go = pn.widgets.Button(name="run study", button_type="primary", width=120, css_classes=["sph1d-study-run"])
+        go.on_click(self.launch)
+        halt = pn.widgets.Button(name="stop", width=80)
+        halt.on_click(self.stop)
+        controls = pn.Column(
+            pn.pane.Markdown("### Parameter study\nA grid over two axes of the current explorer settings, "
+                             "computed on dask; grey cells went unstable.", width=360),
+            pn.Row(sel("x_field", "horizontal axis"), num("x_low", "from"), num("x_high", "to")),
+            pn.Row(sel("y_field", "vertical axis"), num("y_low", "from"), num("y_high", "to")),
+            pn.widgets.IntSlider.from_param(self.param.side, name="points per axis", width=360),
+            pn.Row(sel("metric", "metric"), pn.widgets.Select.from_param(self.param.gauge, width=80)),
+            pn.Row(go, halt),
+            pn.indicators.Progress.from_param(self.param.progress, max=100, width=360),
+            pn.pane.Str(self.param.status, width=360, css_classes=["sph1d-study-status"]),
+            width=380)
+        return pn.Row(controls, pn.pane.Bokeh(self.figure, css_classes=["sph1d-study-map"]))
