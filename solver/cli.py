@@ -137,6 +137,10 @@ def _execute(study, args):
                             journal=journal, on_result=(lambda *a: bar.update()) if bar else None)
     except OSError as e:  # a scheduler that does not answer
         raise ConfigError(f"cannot reach the dask scheduler {args.scheduler}: {e}") from None
+    except KeyboardInterrupt:
+        print(f"sph1d: finished points are kept in {journal}; run the same command again to resume",
+              file=sys.stderr)
+        raise
     finally:
         if bar is not None:
             bar.close()
