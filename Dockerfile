@@ -13,6 +13,8 @@ WORKDIR /opt/sph1d
 COPY pyproject.toml README.md ./
 COPY solver ./solver
 COPY app ./app
+COPY figures ./figures
+COPY studies ./studies
 COPY scripts/image-setup.sh ./scripts/
 RUN sh scripts/image-setup.sh python "$NUMBA_CACHE_DIR" && chown -R sph1d "$NUMBA_CACHE_DIR"
 
@@ -20,4 +22,4 @@ USER sph1d
 EXPOSE 5006
 HEALTHCHECK --interval=30s --timeout=5s --start-period=30s \
     CMD python -c "import urllib.request,sys; sys.exit(0 if urllib.request.urlopen('http://127.0.0.1:5006/liveness', timeout=4).status == 200 else 1)"
-CMD ["sh", "-c", "exec panel serve app/explorer.py --address 0.0.0.0 --port 5006 --allow-websocket-origin \"$SPH1D_ORIGIN\" --liveness --warm --num-procs 1"]
+CMD ["sh", "-c", "exec panel serve app/explorer.py --address 0.0.0.0 --port 5006 --allow-websocket-origin \"$SPH1D_ORIGIN\" --liveness --warm --num-procs 1 --check-unused-sessions 1000 --unused-session-lifetime 2000"]

@@ -18,7 +18,8 @@ $(STAMP): pyproject.toml
 
 serve: $(STAMP)
 	$(BIN)/panel serve app/explorer.py --address $(ADDRESS) --port $(PORT) \
-		--allow-websocket-origin $(ADDRESS):$(PORT) --liveness --warm
+		--allow-websocket-origin $(ADDRESS):$(PORT) --liveness --warm \
+		--check-unused-sessions 1000 --unused-session-lifetime 2000
 
 chromium:
 	@bash scripts/ensure-chromium

@@ -24,7 +24,7 @@ def start_server(port, extra=(), timeout=120):
     cmd = [sys.executable, "-m", "panel", "serve", str(ROOT / "app" / "explorer.py"),
            "--port", str(port), "--address", "127.0.0.1",
            "--allow-websocket-origin", f"localhost:{port}", "--allow-websocket-origin", f"127.0.0.1:{port}",
-           "--liveness", "--warm", *extra]
+           "--liveness", "--warm", "--check-unused-sessions", "500", "--unused-session-lifetime", "1000", *extra]
     proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                             text=True)
     deadline = time.time() + timeout

@@ -8,7 +8,7 @@ figures makes one message per frame instead of three.
 
 import numpy as np
 import panel as pn
-from bokeh.models import ColumnDataSource, Span
+from bokeh.models import ColumnDataSource, Legend, LinearColorMapper, Span
 
 from . import plots
 
@@ -24,7 +24,7 @@ class LiveFigures:
     """Profiles (rho, p, u; linked x axes), gauges with playhead, the side-by-side
     twin pressure figure, the reference overlays, the x-t diagram and the compare view."""
 
-    def __init__(self, cfg, ranges, show_reference, side_by_side):
+    def __init__(self, cfg, ranges, show_reference, side_by_side, compare_labels=()):
         self.figures = {q: plots.render(plots.profile_element(q, ranges)) for q in QUANTITIES}
         for q in ("p", "u"):
             self.figures[q].x_range = self.figures["rho"].x_range
@@ -53,11 +53,22 @@ class LiveFigures:
         self.twin_pane = pn.pane.Bokeh(self.twin_figure, css_classes=["sph1d-twin"])
         self.set_twin_visible(side_by_side)
 
-        self.xt_pane = pn.pane.Bokeh(plots.render(plots.xt_element([], cfg.body_counts(), ranges)),
-                                     css_classes=["sph1d-xt"])
+        xt = plots.render(plots.xt_element([], cfg.body_counts(), ranges))
+        self._xt_points = plots.source_with(xt, "p")
+        self._xt_paths = [r.data_source for r in xt.renderers if r.data_source is not self._xt_points]
+        self.xt_pane = pn.pane.Bokeh(xt, css_classes=["sph1d-xt"])
         self.compare_data = {}
-        self.compare_panes = [pn.pane.Bokeh(self._compare_figure(g), css_classes=[f"sph1d-compare-{g}"])
-                              for g in "ABC"]
+        self.compare_figures, self._compare_curves = [], []
+        for g in "ABC":
+            fig = plots.render(plots.compare_plot({lab: ([], []) for lab in compare_labels}, g, 0.75, (-0.6, 0.6)))
+            legend = fig.select_one({"type": Legend})
+            items = {item.label["value"]: item for item in legend.items}
+            self._compare_curves.append({lab: (items[lab].renderers[0].data_source, items[lab].renderers[0],
+                                               items[lab]) for lab in compare_labels})
+            self.compare_figures.append(fig)
+        self.compare_panes = [pn.pane.Bokeh(f, css_classes=[f"sph1d-compare-{g}"])
+                              for f, g in zip(self.compare_figures, "ABC")]
+        self.show_compare({})
         self.set_reference_visible(show_reference)
         self.reset(ranges)
 
@@ -109,18 +120,28 @@ class LiveFigures:
         self.ref_profile.data = {"x": x, "ref_rho": rho, "ref_p": p, "ref_u": u}
 
     def show_xt(self, rec, ranges):
-        self.xt_pane.object = plots.render(plots.xt_element(rec.frames, rec.config.body_counts(), ranges))
+        """Write the finished run into the x-t figure (rendered once: a HoloViews
+        re-render blocks the server for ~0.2 s, every session waiting on it)."""
+        fig = self.xt_pane.object
+        (x, t, p), times, paths = plots.xt_columns(rec.frames, rec.config.body_counts())
+        # HoloViews keeps a copy of p as the colour column
+        self._xt_points.data = {**{k: p for k in self._xt_points.data}, "x": x, "t": t}
+        for src, xs in zip(self._xt_paths, paths):
+            src.data = {"x": xs, "t": times}
+        fig.x_range.start, fig.x_range.end = ranges["x"]
+        fig.y_range.start, fig.y_range.end = ranges["t"]
+        mapper = fig.select_one({"type": LinearColorMapper})
+        mapper.low, mapper.high = -max(ranges["p"]), max(ranges["p"])
 
     def show_compare(self, data):
-        """New figures per update: a HoloViews overlay that grows curves in place
-        leaves the browser without views for the new legend items."""
+        """Write the compare runs (label -> (t, gauges)) into the compare figures,
+        made once with one curve per possible case; a case not run is hidden."""
         self.compare_data = data
-        for g, pane in zip("ABC", self.compare_panes):
-            pane.object = self._compare_figure(g)
-
-    def _compare_figure(self, gauge):
-        data = self.compare_data
         t_end = max([t[-1] for t, _ in data.values()], default=0.75)
-        k = "ABC".index(gauge)
-        curves = {lab: (t, g[:, k]) for lab, (t, g) in data.items() if g.shape[1] > k}
-        return plots.render(plots.compare_plot(curves, gauge, t_end, (-0.6, 0.6)))
+        for k, fig in enumerate(self.compare_figures):
+            fig.x_range.start, fig.x_range.end = 0.0, t_end
+            for label, (src, renderer, item) in self._compare_curves[k].items():
+                t, g = data.get(label, (np.zeros(0), np.zeros((0, k + 1))))
+                shown = label in data and g.shape[1] > k
+                src.data = {**src.data, "t": t, f"u_{'ABC'[k]}": g[:, k] if shown else np.zeros(0)}
+                renderer.visible = item.visible = shown

@@ -102,24 +102,28 @@ def gauge_element(names, ranges, height=300, width=640):
         legend_position="top_left", title="gauge velocities u(t)")
 
 
+def xt_columns(frames, counts, max_points=40_000):
+    """The x-t diagram's data: points (x, t, p) thinned to about ``max_points``,
+    the frame times, and per body interface its x over those times."""
+    if not frames:
+        return (np.zeros(0),) * 3, np.zeros(0), [np.zeros(0) for _ in counts[1:]]
+    n = frames[0].x.size
+    step_f = max(1, int(np.ceil(len(frames) * n / max_points)))
+    sub = frames[::step_f]
+    x = np.concatenate([f.x for f in sub])
+    t = np.concatenate([np.full(n, f.t) for f in sub])
+    p = np.concatenate([f.p for f in sub])
+    times = np.array([f.t for f in frames])
+    paths = [np.array([0.5 * (f.x[k - 1] + f.x[k]) for f in frames]) for k in np.cumsum(counts)[:-1]]
+    return (x, t, p), times, paths
+
+
 def xt_element(frames, counts, ranges, max_points=40_000, height=320, width=640):
     """Pressure over space and time (one point per particle per frame, thinned to
     about ``max_points``), with the body interfaces drawn as particle paths."""
     t_dim = hv.Dimension("t", label="t", range=ranges["t"])
     p_dim = hv.Dimension("p", label="pressure p")
-    if frames:
-        n = frames[0].x.size
-        step_f = max(1, int(np.ceil(len(frames) * n / max_points)))
-        sub = frames[::step_f]
-        x = np.concatenate([f.x for f in sub])
-        t = np.concatenate([np.full(n, f.t) for f in sub])
-        p = np.concatenate([f.p for f in sub])
-        ends = np.cumsum(counts)[:-1]
-        times = np.array([f.t for f in frames])
-        paths = [np.array([0.5 * (f.x[k - 1] + f.x[k]) for f in frames]) for k in ends]
-    else:
-        x = t = p = np.zeros(0)
-        times, paths = np.zeros(0), [np.zeros(0) for _ in counts[1:]]
+    (x, t, p), times, paths = xt_columns(frames, counts, max_points)
     points = hv.Points((x, t, p), [X, t_dim], [p_dim]).opts(
         color="p", cmap="coolwarm", clim=(-max(ranges["p"]), max(ranges["p"])), colorbar=True,
         size=2, marker="square", line_color=None, tools=["hover"])

@@ -137,7 +137,8 @@ class Explorer(pn.viewable.Viewer):
         self.param.update(**{k: v for k, v in params.items() if k != "preset"})
         cfg = self._safe_config() or solver.load_case(preset)
         self._view_config(cfg)
-        self.live = LiveFigures(cfg, self._ranges, self.show_reference, self.side_by_side)
+        self.live = LiveFigures(cfg, self._ranges, self.show_reference, self.side_by_side,
+                                self.param.compare_cases.objects)
         self.study = StudyView(self)
         if self._doc is not None and self._doc.session_context is not None:
             pn.state.on_session_destroyed(self._on_session_destroyed)
@@ -279,18 +280,16 @@ class Explorer(pn.viewable.Viewer):
         now = time.perf_counter()
         wall = 0.0 if self._last_tick is None else min(now - self._last_tick, 0.25)
         self._last_tick = now
-        doc = self._doc
-        if doc is not None:
-            doc.hold("combine")  # one message per tick: the browser renders once
-        try:
-            self._tick_run(wall)
-            self._tick_compare()
-            self.study.tick()
-        except Exception:  # never let a display bug kill the session's callback
-            log.exception("tick failed")
-        finally:
-            if doc is not None:
-                doc.unhold()
+        # Panel's hold, not doc.hold(): Panel writes its own widget updates straight
+        # to the socket, and under a plain Bokeh hold some of them never reached the
+        # browser once several sessions were busy (status and time stuck for good)
+        with pn.io.hold(self._doc):
+            try:
+                self._tick_run(wall)
+                self._tick_compare()
+                self.study.tick()
+            except Exception:  # never let a display bug kill the session's callback
+                log.exception("tick failed")
 
     @param.depends("show_reference", watch=True)
     def _on_show_reference(self):
@@ -378,7 +377,7 @@ class Explorer(pn.viewable.Viewer):
             return f"running: t = {t_now:.3f} of {rec.config.t_end:g}"
         if rec.status == "done":
             wall = rec.finished_at - rec.submitted
-            return (f"done: {rec.config.n_particles} particles, {rec.result.n_steps} steps "
+            return (f"run {rec.run_id} done: {rec.config.n_particles} particles, {rec.result.n_steps} steps "
                     f"in {wall:.2f} s")
         if rec.status == "failed":
             return f"stopped at t = {t_now:.3f}: {rec.error}"

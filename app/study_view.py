@@ -59,11 +59,11 @@ class StudyView(param.Parameterized):
     """State of the Study tab for one session (tested without a browser)."""
 
     x_field = param.Selector(default="layer2.rho0", objects=list(AXES), doc="horizontal axis")
-    x_low = param.Number(0.2, doc="first value on the horizontal axis")
-    x_high = param.Number(1.0, doc="last value on the horizontal axis")
+    x_low = param.Number(0.2, bounds=(0.0, 4000.0), doc="first value on the horizontal axis")
+    x_high = param.Number(1.0, bounds=(0.0, 4000.0), doc="last value on the horizontal axis")
     y_field = param.Selector(default="layer2.ca", objects=list(AXES), doc="vertical axis")
-    y_low = param.Number(1.0)
-    y_high = param.Number(8.0)
+    y_low = param.Number(1.0, bounds=(0.0, 4000.0), doc="first value on the vertical axis")
+    y_high = param.Number(8.0, bounds=(0.0, 4000.0), doc="last value on the vertical axis")
     side = param.Integer(6, bounds=(2, MAX_SIDE), doc="points per axis")
     metric = param.Selector(default="peak velocity", objects=list(METRICS))
     gauge = param.Selector(default="C", objects=["A", "B", "C"])

@@ -1,6 +1,7 @@
 """The explorer's state and logic, without a browser (Panel applies updates synchronously)."""
 
 import dataclasses
+import re
 import threading
 
 import numpy as np
@@ -29,7 +30,7 @@ def test_first_run_streams_frames_into_the_plots(explorer_factory, tick_until):
     assert e.shown_time == "t = 0.2000"
     assert len(e.live.interfaces.data["x0"]) == 3
     assert e.live.playhead.location == pytest.approx(0.2)
-    assert e.progress == 100 and e.status.startswith("done: 440 particles")
+    assert e.progress == 100 and re.match(r"run \d+ done: 440 particles", e.status)
 
 
 def test_changing_a_parameter_starts_a_new_run(explorer_factory, tick_until):
@@ -157,7 +158,9 @@ def test_compare_runs_the_four_paper_cases(explorer_factory, tick_until):
     ref = solver.simulate(solver.load_case("st-glass-st"), keep_frames=False)
     np.testing.assert_array_equal(g, ref.gauges)
     assert e.compare_status == "4 of 4 runs done"
-    assert len(e.live.compare_panes[1].object.renderers) == 4  # one curve per case at gauge B
+    shown = [r for r in e.live.compare_panes[1].object.renderers if r.visible]
+    assert len(shown) == 4  # one curve per case at gauge B, the others hidden
+    assert max(shown[2].data_source.data["u_B"]) == pytest.approx(ref.gauges[:, 1].max())
 
 
 def test_scrubbing_pauses_and_shows_that_frame(explorer_factory, tick_until):

@@ -4,43 +4,11 @@ import re
 from pathlib import Path
 
 import pytest
+from pagejs import CDS, SLIDER, SLIDERS, at_end, open_page, profile, wait_for
 
 pytestmark = pytest.mark.browser
 
 SCREENSHOT = Path(__file__).resolve().parents[2] / "docs" / "screenshot.png"
-
-CDS = """(cols) => { for (const m of Bokeh.documents[0].all_models) {
-  if (m.type === 'ColumnDataSource' && cols.every(c => c in m.data)) {
-    return Object.fromEntries(cols.map(c => [c, Array.from(m.data[c])])); } } return null; }"""
-SLIDER = """(title) => { for (const m of Bokeh.documents[0].all_models) {
-  if (m.title === title && 'value' in m) return m.value; } return null; }"""
-
-SLIDERS = """(title) => Array.from(Bokeh.documents[0].all_models).filter((m) => m.title === title && 'value' in m)
-  .map((m) => m.value)"""
-
-
-def wait_for(page, predicate, timeout=30.0, step=0.1):
-    import time
-    end = time.time() + timeout
-    while time.time() < end:
-        value = predicate()
-        if value:
-            return value
-        page.wait_for_timeout(step * 1000)
-    raise AssertionError("condition not reached in the page")
-
-
-def open_page(page, url):
-    page.goto(url)
-    page.wait_for_function("() => window.Bokeh && Bokeh.documents.length > 0", timeout=30000)
-
-
-def profile(page):
-    return page.evaluate(CDS, ["x", "p", "material"])
-
-
-def at_end(page, t_text):
-    return page.locator(".sph1d-time", has_text=t_text).count() > 0
 
 
 def test_page_loads_runs_and_fills_the_gauge_plot(page, server):

@@ -1,0 +1,56 @@
+"""Shared browser set-up: Debian's chromium, and pages that may only reach localhost."""
+
+import os
+
+import pytest
+
+CHROMIUM = "/usr/bin/chromium"
+LOCAL = ("http://localhost", "http://127.0.0.1", "ws://localhost", "ws://127.0.0.1")
+
+
+@pytest.fixture(scope="session")
+def browser_type_launch_args(browser_type_launch_args):
+    if not os.path.exists(CHROMIUM):
+        pytest.fail(f"{CHROMIUM} is missing: run 'make chromium' (apt-get install chromium)")
+    return {**browser_type_launch_args, "executable_path": CHROMIUM,
+            # every page renders as a foreground tab would: a background page's layout
+            # never finishes, and Panel then drops the session's updates
+            "args": ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                     "--disable-component-update", "--disable-sync", "--no-first-run",
+                     "--disable-renderer-backgrounding", "--disable-background-timer-throttling",
+                     "--disable-backgrounding-occluded-windows"]}
+
+
+@pytest.fixture(scope="session")
+def browser_context_args(browser_context_args):
+    return {**browser_context_args, "viewport": {"width": 1900, "height": 1150}}
+
+
+def guard(page):
+    """Refuse every non-localhost request and record them and the page's errors."""
+    blocked, errors = [], []
+
+    def route(r):
+        url = r.request.url
+        if url.startswith(LOCAL):
+            r.continue_()
+        else:
+            blocked.append(url)
+            r.abort()
+
+    page.route("**/*", route)
+    page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+    page.on("pageerror", lambda e: errors.append(f"pageerror: {e}"))
+    page.blocked, page.errors = blocked, errors
+    return page
+
+
+@pytest.fixture
+def guarded():
+    return guard
+
+
+@pytest.fixture
+def page(page):
+    """The page, with every non-localhost request refused and problems recorded."""
+    return guard(page)

@@ -1,0 +1,50 @@
+"""What the browser tests read from and do to a served page (Bokeh models via page.evaluate)."""
+
+import time
+
+CDS = """(cols) => { for (const m of Bokeh.documents[0].all_models) {
+  if (m.type === 'ColumnDataSource' && cols.every(c => c in m.data)) {
+    return Object.fromEntries(cols.map(c => [c, Array.from(m.data[c])])); } } return null; }"""
+SLIDER = """(title) => { for (const m of Bokeh.documents[0].all_models) {
+  if (m.title === title && 'value' in m) return m.value; } return null; }"""
+
+SLIDERS = """(title) => Array.from(Bokeh.documents[0].all_models).filter((m) => m.title === title && 'value' in m)
+  .map((m) => m.value)"""
+
+
+def wait_for(page, predicate, timeout=30.0, step=0.1):
+    end = time.time() + timeout
+    while time.time() < end:
+        value = predicate()
+        if value:
+            return value
+        page.wait_for_timeout(step * 1000)
+    raise AssertionError("condition not reached in the page")
+
+
+def open_page(page, url):
+    page.goto(url)
+    # idle: every view laid out and rendered (Panel holds back updates until then)
+    page.wait_for_function("() => window.Bokeh && Bokeh.documents.length > 0 && Bokeh.documents[0].is_idle",
+                           timeout=60000)
+
+
+def profile(page):
+    return page.evaluate(CDS, ["x", "p", "material"])
+
+
+def at_end(page, t_text):
+    return page.locator(".sph1d-time", has_text=t_text).count() > 0
+
+
+SET_SLIDER = """([title, v]) => { for (const m of Bokeh.documents[0].all_models) {
+  if (m.title === title && 'value_throttled' in m) { m.value = v; m.value_throttled = v; return true; } }
+  return false; }"""
+
+
+def status(page):
+    """The explorer's status line (run id, progress, errors)."""
+    for m in page.evaluate("""() => Array.from(Bokeh.documents[0].all_models)
+        .filter((m) => m.css_classes && m.css_classes.includes('sph1d-status')).map((m) => m.text)"""):
+        return m
+    return ""

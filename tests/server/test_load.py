@@ -1,0 +1,125 @@
+"""The real server under many users: concurrent sessions, threads, memory, closing mid-run."""
+
+import dataclasses
+import re
+import time
+
+import numpy as np
+import pytest
+from conftest import LivenessProbe
+from pagejs import SET_SLIDER, SLIDER, at_end, open_page, profile, status, wait_for
+
+import solver
+
+pytestmark = pytest.mark.browser
+
+SESSIONS = 10
+
+
+def _warm_session(context, guarded, served):
+    """One session opened and closed, so that lazily made server threads exist."""
+    page = guarded(context.new_page())
+    open_page(page, f"{served.url}/explorer?preset=test-case")
+    wait_for(page, lambda: "done" in status(page))
+    page.close()
+
+
+def _only_cdn_stylesheets(page):
+    """No errors but blocked Panel CDN stylesheets. Under concurrent page loads Panel 1.9.4
+    sometimes builds a session's page with CDN stylesheet links (its resource mode is
+    global state); they are refused here (no internet) and the page works unstyled."""
+    assert all(u.startswith("https://cdn.holoviz.org/panel/") and ".css" in u for u in page.blocked), page.blocked
+    other = [e for e in page.errors if not e.startswith("Failed to load resource")]
+    assert other == [], other
+    assert len(page.errors) <= len(page.blocked)
+
+
+def _run_id(page):
+    m = re.search(r"run (\d+) done", status(page))
+    return int(m.group(1)) if m else None
+
+
+def test_ten_concurrent_sessions_each_see_only_their_own_runs(context, guarded, served):
+    _warm_session(context, guarded, served)
+    baseline = served.steady_threads()
+    opening = LivenessProbe(served.url)
+    opening.start()
+    pages = []
+    for k in range(SESSIONS):
+        page = guarded(context.new_page())
+        open_page(page, f"{served.url}/explorer?preset=test-case&n_per_length={100 + 20 * k}")
+        pages.append(page)
+    opening.stop()
+    running = LivenessProbe(served.url)  # while all ten sessions move sliders and run
+    running.start()
+    alphas = {}
+    for r in range(6):  # six slider moves per session, all sessions running at once
+        for k, page in enumerate(pages):
+            alphas[k] = round(0.1 + 0.05 * k + 0.01 * r, 2)
+            wait_for(page, lambda: page.evaluate(SET_SLIDER, ["alpha_rho", alphas[k]]))
+        page.wait_for_timeout(1500)
+    for k, page in enumerate(pages):
+        wait_for(page, lambda: f"alpha_rho={alphas[k]}" in page.url, timeout=60)
+        wait_for(page, lambda: "done" in status(page) and at_end(page, "t = 0.2000"), timeout=60)
+    running.stop()
+    for k, page in enumerate(pages):
+        n = 100 + 20 * k
+        cfg = dataclasses.replace(solver.load_case("test-case"), n_per_length=n, alpha_rho=alphas[k])
+        final = solver.simulate(cfg, keep_frames=False).final
+        shown = profile(page)
+        assert len(shown["x"]) == cfg.n_particles  # this session's particles, no one else's
+        assert page.evaluate(SLIDER, "alpha_rho") == pytest.approx(alphas[k])
+        np.testing.assert_allclose(shown["p"], final.p, rtol=1e-9, atol=1e-12)  # its own run, to the end
+        _only_cdn_stylesheets(page)
+    for name, probe in (("opening the pages", opening), ("running", running)):
+        t = 1000 * np.array(probe.times)
+        print(f"/liveness while {name}: {t.size} probes, median {np.median(t):.1f} ms, "
+              f"p95 {np.percentile(t, 95):.1f} ms, max {t.max():.1f} ms")
+        assert probe.failures == []
+    t = np.array(running.times)
+    assert t.size > 100 and np.percentile(t, 95) < 0.2
+    with_sessions = served.threads()
+    for page in pages:
+        page.close()
+    after = served.settle_threads(baseline)
+    print(f"threads: {baseline} before, {with_sessions} with {SESSIONS} sessions, {after} after they closed")
+    assert after == baseline
+
+
+def test_200_runs_in_one_session_keep_memory_flat(context, guarded, served):
+    page = guarded(context.new_page())
+    open_page(page, f"{served.url}/explorer?preset=test-case")
+    wait_for(page, lambda: _run_id(page))
+
+    def one_run(alpha):
+        last = _run_id(page)
+        assert page.evaluate(SET_SLIDER, ["alpha_rho", alpha])
+        wait_for(page, lambda: (_run_id(page) or 0) > last, timeout=30, step=0.02)
+
+    for k in range(10):  # warm: caches, pools and the first frames exist
+        one_run(round(0.5 + 0.01 * k, 2))
+    start = served.rss_mb()
+    for k in range(200):
+        one_run(round(0.01 * (k % 100) + (1.0 if k >= 100 else 0.0), 2))
+    grown = served.rss_mb() - start
+    print(f"resident memory {start:.0f} MB after 10 runs, +{grown:.1f} MB after 200 more")
+    assert grown < 50
+    assert page.errors == []
+    page.close()
+
+
+def test_a_session_closed_mid_run_leaves_nothing_running(context, guarded, served):
+    _warm_session(context, guarded, served)
+    baseline = served.steady_threads()
+    page = guarded(context.new_page())
+    # ~5 s of solver work: 2,200 particles, 37,500 steps
+    open_page(page, f"{served.url}/explorer?preset=al-glass-al&n_per_length=2000&dt=2e-05")
+    wait_for(page, lambda: "running: t = " in status(page), timeout=60, step=0.05)
+    assert served.threads() > baseline
+    page.close()
+    after = served.settle_threads(baseline, timeout=15)
+    assert after == baseline
+    cpu0 = served.cpu_seconds()
+    time.sleep(1.0)
+    busy = served.cpu_seconds() - cpu0
+    assert busy < 0.2, f"the server still used {busy:.2f} s of CPU per second after the session closed"
