@@ -136,12 +136,16 @@ class LiveFigures:
     def show_compare(self, data):
         """Write the compare runs (label -> (t, gauges)) into the compare figures,
         made once with one curve per possible case; a case not run is hidden."""
-        self.compare_data = data
+        old, self.compare_data = self.compare_data, data
         t_end = max([t[-1] for t, _ in data.values()], default=0.75)
         for k, fig in enumerate(self.compare_figures):
             fig.x_range.start, fig.x_range.end = 0.0, t_end
             for label, (src, renderer, item) in self._compare_curves[k].items():
+                before, now = old.get(label), data.get(label)
+                if before is not None and now is not None and before[1] is now[1]:
+                    continue  # unchanged: 7,500-row curves are not sent again
                 t, g = data.get(label, (np.zeros(0), np.zeros((0, k + 1))))
                 shown = label in data and g.shape[1] > k
-                src.data = {**src.data, "t": t, f"u_{'ABC'[k]}": g[:, k] if shown else np.zeros(0)}
+                if shown or len(src.data["t"]):
+                    src.data = {**src.data, "t": t, f"u_{'ABC'[k]}": g[:, k] if shown else np.zeros(0)}
                 renderer.visible = item.visible = shown

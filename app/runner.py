@@ -8,6 +8,7 @@ only ever reads the record it submitted last.
 
 import itertools
 import logging
+import os
 import threading
 import time
 
@@ -137,6 +138,15 @@ class StudyRecord(Job):
         return len(self.results) / max(1, self.total)
 
 
+def _lower_priority(niceness=10):
+    """Give this worker thread a lower CPU priority than the server's event loop,
+    so that pages, widgets and /liveness stay quick while runs compute (Linux)."""
+    try:
+        os.setpriority(os.PRIO_PROCESS, threading.get_native_id(), niceness)
+    except (AttributeError, OSError):  # not Linux, or not allowed: run at normal priority
+        pass
+
+
 class Runner:
     """A daemon worker thread, started on the first submit, that runs the newest job.
 
@@ -178,6 +188,7 @@ class Runner:
                     job.cancelled = True
 
     def _loop(self):
+        _lower_priority()
         while True:
             with self._cv:
                 while self._pending is None and not self._closed:

@@ -11,6 +11,7 @@ waits for the browser, and frames of a cancelled run are never read.
 import io
 import logging
 import time
+import weakref
 from dataclasses import replace
 
 import numpy as np
@@ -32,6 +33,8 @@ from .study_view import StudyView
 log = logging.getLogger(__name__)
 
 TICK_MS = 40
+LOOP_SHARE_MS = 8  # per open session: 5 sessions or fewer tick every 40 ms, 10 every 80 ms
+_OPEN = weakref.WeakSet()  # the Explorers of this server process that are not closed
 REFERENCE_CELLS = 1500  # per unit length: ~4x finer than the SPH's L1 error at n = 400, ~0.2 s a case
 BODIES = ("projectile", "layer1", "layer2", "layer3")
 BODY_TITLES = {"projectile": "Projectile", "layer1": "Target layer 1", "layer2": "Target layer 2",
@@ -142,6 +145,7 @@ class Explorer(pn.viewable.Viewer):
         self.study = StudyView(self)
         if self._doc is not None and self._doc.session_context is not None:
             pn.state.on_session_destroyed(self._on_session_destroyed)
+            _OPEN.add(self)
 
     # ----- configuration ------------------------------------------------
     def _apply_preset(self, name):
@@ -276,8 +280,14 @@ class Explorer(pn.viewable.Viewer):
         self._labels = material_labels(cfg, np.repeat(np.arange(len(cfg.bodies)), cfg.body_counts()))
 
     def tick(self):
-        """Periodic callback: stream what the worker produced since the last tick."""
+        """Periodic callback: stream what the worker produced since the last tick.
+
+        With many sessions the ticks share the server's event loop: each session
+        then updates its page less often (every TICK_MS, at least LOOP_SHARE_MS per
+        open session), so the loop keeps time for pages, widgets and /liveness."""
         now = time.perf_counter()
+        if self._last_tick is not None and now - self._last_tick < LOOP_SHARE_MS * len(_OPEN) / 1000:
+            return
         wall = 0.0 if self._last_tick is None else min(now - self._last_tick, 0.25)
         self._last_tick = now
         # Panel's hold, not doc.hold(): Panel writes its own widget updates straight
@@ -482,6 +492,7 @@ class Explorer(pn.viewable.Viewer):
     def close(self, remove_callback=True):
         """Stop this session's threads and callback (idempotent)."""
         self._closed = True
+        _OPEN.discard(self)
         if self._periodic is not None and remove_callback:
             try:
                 self._doc.remove_periodic_callback(self._periodic)

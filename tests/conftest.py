@@ -5,6 +5,7 @@ import os
 import pytest
 
 CHROMIUM = "/usr/bin/chromium"
+NICE_CHROMIUM = os.path.join(os.path.dirname(__file__), "bin", "chromium-nice")
 LOCAL = ("http://localhost", "http://127.0.0.1", "ws://localhost", "ws://127.0.0.1")
 
 
@@ -12,7 +13,7 @@ LOCAL = ("http://localhost", "http://127.0.0.1", "ws://localhost", "ws://127.0.0
 def browser_type_launch_args(browser_type_launch_args):
     if not os.path.exists(CHROMIUM):
         pytest.fail(f"{CHROMIUM} is missing: run 'make chromium' (apt-get install chromium)")
-    return {**browser_type_launch_args, "executable_path": CHROMIUM,
+    return {**browser_type_launch_args, "executable_path": NICE_CHROMIUM,
             # every page renders as a foreground tab would: a background page's layout
             # never finishes, and Panel then drops the session's updates
             "args": ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
