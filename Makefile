@@ -28,7 +28,7 @@ test: $(STAMP) chromium
 	$(BIN)/python -m pytest -q
 
 test-fast: $(STAMP)
-	$(BIN)/python -m pytest -q -m "not browser"
+	$(BIN)/python -m pytest -q -m "not browser and not image"
 
 # The same suite on Python 3.12+, where pip resolves Panel 1.10 (Panel 1.9 on 3.11).
 PY312 ?= python3.12

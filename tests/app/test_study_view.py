@@ -87,3 +87,12 @@ def test_a_new_study_cancels_the_running_one_and_close_stops_its_thread(explorer
     assert first.cancelled and len(first.results) < 25
     e.close()
     assert not s.runner.alive and second.finished
+
+
+def test_every_numeric_control_has_bounds(explorer_factory):
+    import param
+    e = explorer_factory(preset="test-case")
+    for obj in (e, e.study):
+        for name, p in obj.param.objects().items():
+            if isinstance(p, (param.Number, param.Integer)) and name != "name":
+                assert p.bounds is not None and None not in p.bounds, f"{type(obj).__name__}.{name}"

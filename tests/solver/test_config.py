@@ -134,13 +134,25 @@ def test_toml_materials_from_the_library(tmp_path):
     (lambda t: 'kernel = "spline9"\n' + t, "unknown kernel"),
     (lambda t: t.replace("ca = 3.7\nlength", 'material = "unobtainium"\nlength'), "unknown material"),
 ])
-def test_bad_toml_gets_one_clear_line(tmp_path, edit, needle):
+def test_bad_toml_gets_one_clear_line(tmp_path, edit, needle, capsys):
     path = tmp_path / "bad.toml"
     path.write_text(edit(GOOD_TOML))
     with pytest.raises(ConfigError) as err:
         solver.load_case(path)
     msg = str(err.value)
     assert needle in msg and msg.startswith(str(path)) and "\n" not in msg
+    from solver.cli import main
+    assert main(["run", str(path)]) == 2  # and the CLI says the same in one line
+    err = capsys.readouterr().err
+    assert err == f"sph1d: error: {msg}\n"
+
+
+def test_the_installed_command_answers_a_bad_file_without_a_traceback(tmp_path):
+    path = tmp_path / "bad.toml"
+    path.write_text(GOOD_TOML.replace("ca = 7.6", "ca = -1"))
+    out = subprocess.run([sys.executable, "-m", "solver", "run", str(path)], capture_output=True, text=True)
+    assert out.returncode == 2 and out.stdout == ""
+    assert out.stderr.count("\n") == 1 and "Traceback" not in out.stderr and "ca must be > 0" in out.stderr
 
 
 def test_unknown_case_and_missing_file():
