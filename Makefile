@@ -31,8 +31,11 @@ test-fast: $(STAMP)
 	$(BIN)/python -m pytest -q -m "not browser and not image"
 
 # The same suite on Python 3.12+, where pip resolves Panel 1.10 (Panel 1.9 on 3.11).
-PY312 ?= python3.12
+# a Python 3.12+ for Panel 1.10: on PATH, or one of pyenv's (lazy: only this target looks)
+PY312 ?= $(firstword $(foreach p,python3.13 python3.12 $(wildcard $(HOME)/.pyenv/versions/3.1[2-9]*/bin/python3),\
+  $(shell $(p) -c 'import sys; assert sys.version_info >= (3, 12)' 2>/dev/null && echo $(p))))
 test-panel110: chromium
+	@test -n "$(PY312)" || { echo "no Python 3.12+ found: install one, or pass PY312=/path/to/python3.12"; exit 2; }
 	@test -x .venv312/bin/python || $(PY312) -m venv .venv312
 	.venv312/bin/python -m pip install --quiet --upgrade pip
 	.venv312/bin/python -m pip install --quiet -e ".[test]"

@@ -290,16 +290,17 @@ class Explorer(pn.viewable.Viewer):
             return
         wall = 0.0 if self._last_tick is None else min(now - self._last_tick, 0.25)
         self._last_tick = now
-        # Panel's hold, not doc.hold(): Panel writes its own widget updates straight
-        # to the socket, and under a plain Bokeh hold some of them never reached the
-        # browser once several sessions were busy (status and time stuck for good)
-        with pn.io.hold(self._doc):
-            try:
-                self._tick_run(wall)
-                self._tick_compare()
-                self.study.tick()
-            except Exception:  # never let a display bug kill the session's callback
-                log.exception("tick failed")
+        # No hold around the tick: a plain doc.hold() lost Panel's widget updates
+        # with many sessions (Panel 1.9 writes them straight to the socket), and
+        # Panel 1.10's pn.io.hold() writes the browser's own slider changes, taken
+        # in while it holds, back to the browser, where a stale one can overwrite
+        # the value the user has just set (tests/browser: 2 runs in 3 failed)
+        try:
+            self._tick_run(wall)
+            self._tick_compare()
+            self.study.tick()
+        except Exception:  # never let a display bug kill the session's callback
+            log.exception("tick failed")
 
     @param.depends("show_reference", watch=True)
     def _on_show_reference(self):

@@ -83,8 +83,10 @@ def test_study_tab_fills_the_map_and_a_click_loads_the_cell(page, server):
     x, y = page.evaluate(MAP_POINT, [0.68, 5.2])  # cell rho0 = 0.68, Ca = 5.2 of the 6 x 6 grid
     page.mouse.click(x, y)
     wait_for(page, lambda: "rho0_layer2=0.68" in page.url and "ca_layer2=5.2" in page.url)
-    # the four bodies' sliders, projectile first: only the middle layer's moved
-    assert page.evaluate(SLIDERS, "density rho0") == pytest.approx([1.0, 1.0, 0.68, 1.0])
+    # the four bodies' sliders, projectile first: only the middle layer's moved (the
+    # sliders' update may arrive a little after the URL's)
+    wait_for(page, lambda: page.evaluate(SLIDERS, "density rho0") == pytest.approx([1.0, 1.0, 0.68, 1.0]),
+             timeout=10)
     assert page.evaluate(SLIDERS, "Cauchy number Ca") == pytest.approx([3.7, 3.7, 5.2, 3.7])
     assert page.errors == [], page.errors
     assert page.blocked == [], page.blocked
