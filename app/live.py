@@ -29,6 +29,7 @@ class LiveFigures:
         for q in ("p", "u"):
             self.figures[q].x_range = self.figures["rho"].x_range
         self.particles = ColumnDataSource(plots.empty_columns())
+        self._profile_of = {}  # id(source) -> the (labels, colors) its string columns hold
         self.interfaces = ColumnDataSource({k: [] for k in _EMPTY_SEGMENTS})
         self.ref_profile = ColumnDataSource({"x": [], "ref_rho": [], "ref_p": [], "ref_u": []})
         self.ref_renderers = []
@@ -95,13 +96,25 @@ class LiveFigures:
             self.gauge_sources[g].stream({"t": t, g: u[:, k]})
 
     def show(self, frame, labels, colors, counts):
-        self.particles.data = plots.profile_columns(frame, labels, colors)
+        self._write_profile(self.particles, frame, labels, colors)
         self.interfaces.data = plots.interface_segments(frame, counts)
         self.playhead.location = frame.t
 
     def show_twin(self, frame, labels, colors, counts):
-        self.twin_particles.data = plots.profile_columns(frame, labels, colors)
+        self._write_profile(self.twin_particles, frame, labels, colors)
         self.twin_interfaces.data = plots.interface_segments(frame, counts)
+
+    def _write_profile(self, source, frame, labels, colors):
+        """A frame into a profile source. Within a run only the numbers change: the
+        material and colour columns (strings, sent as JSON lists, not as binary
+        arrays) go with the run's first frame and are then left as they are."""
+        written = self._profile_of.get(id(source))
+        if written is not None and written[0] is labels and written[1] is colors \
+                and len(source.data["x"]) == len(frame.x):
+            source.data.update(x=frame.x, rho=frame.rho, p=frame.p, u=frame.u, h=frame.h)
+        else:
+            source.data = plots.profile_columns(frame, labels, colors)
+            self._profile_of[id(source)] = (labels, colors)  # held: their ids stay theirs
 
     # ----- reference, x-t, compare ----------------------------------------------
     def set_twin_visible(self, visible):
