@@ -138,6 +138,16 @@ class StudyRecord(Job):
         return len(self.results) / max(1, self.total)
 
 
+def _name_os_thread(name):
+    """Give this thread its name in the OS too (/proc/PID/task/TID/comm, top -H; Linux,
+    15 bytes), so that the solver threads can be told apart from the server's own."""
+    try:
+        import ctypes
+        ctypes.CDLL(None).prctl(15, name.encode()[:15], 0, 0, 0)  # PR_SET_NAME
+    except (OSError, AttributeError):  # not Linux: the name stays Python's only
+        pass
+
+
 def _lower_priority(niceness=10):
     """Give this worker thread a lower CPU priority than the server's event loop,
     so that pages, widgets and /liveness stay quick while runs compute (Linux)."""
@@ -188,6 +198,7 @@ class Runner:
                     job.cancelled = True
 
     def _loop(self):
+        _name_os_thread(self.name)
         _lower_priority()
         while True:
             with self._cv:

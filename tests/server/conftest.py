@@ -21,6 +21,26 @@ class Served:
     def threads(self):
         return len(os.listdir(f"/proc/{self.proc.pid}/task"))
 
+    def solver_threads(self):
+        """The sessions' worker threads (app.runner names them sph1d-... in the OS)."""
+        n = 0
+        for tid in os.listdir(f"/proc/{self.proc.pid}/task"):
+            try:
+                with open(f"/proc/{self.proc.pid}/task/{tid}/comm") as f:
+                    n += f.read().startswith("sph1d-")
+            except OSError:  # the thread ended meanwhile
+                pass
+        return n
+
+    def settle_solver_threads(self, target=0, timeout=20.0):
+        """Wait until no more than ``target`` solver threads are left; returns the count."""
+        end = time.time() + timeout
+        n = self.solver_threads()
+        while n > target and time.time() < end:
+            time.sleep(0.25)
+            n = self.solver_threads()
+        return n
+
     def rss_mb(self):
         with open(f"/proc/{self.proc.pid}/status") as f:
             for line in f:

@@ -79,12 +79,18 @@ def test_ten_concurrent_sessions_each_see_only_their_own_runs(context, guarded, 
         # measured figure (README), not a timed assertion: on two cores the ten test
         # browsers compete with the server for the CPU
         assert probe.failures == [] and len(probe.times) > 50 and max(probe.times) < 5.0
-    with_sessions = served.threads()
+    with_sessions, solvers = served.threads(), served.solver_threads()
     for page in pages:
         page.close()
-    after = served.settle_threads(baseline)
-    print(f"threads: {baseline} before, {with_sessions} with {SESSIONS} sessions, {after} after they closed")
-    assert after == baseline
+    left = served.settle_solver_threads(0)
+    after = served.settle_threads(baseline, timeout=5)
+    print(f"threads: {baseline} before, {with_sessions} with {SESSIONS} sessions ({solvers} of them "
+          f"solver threads), {after} after they closed ({left} solver threads)")
+    assert solvers >= SESSIONS  # the count sees them: at least one worker per session
+    # every solver thread ends; the server's own pools may keep a thread they started
+    # meanwhile (Bokeh 3.10's response pool grows to at most 4 under concurrent requests)
+    assert left == 0
+    assert baseline <= after <= baseline + 4
 
 
 def test_200_runs_in_one_session_keep_memory_flat(context, guarded, served):
