@@ -223,6 +223,9 @@ class Runner:
             for job in (self._current, self._pending):
                 if job is not None:
                     job.cancelled = True
+            if self._pending is not None:  # never to run: it ends here
+                self._pending.status, self._pending.finished_at = "cancelled", time.perf_counter()
+                self._pending = None
             self._cv.notify()
         if self._thread is not None:
             self._thread.join(timeout)

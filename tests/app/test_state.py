@@ -220,3 +220,26 @@ def test_side_by_side_shows_standard_sph_beside_the_new_term(explorer_factory, t
     np.testing.assert_array_equal(e.live.twin_particles.data["p"], standard.final.p)
     # Fig. 3 beside Fig. 4: the overshoot only on the standard side
     assert e.live.twin_particles.data["p"].max() > 1.05 * 0.64039 > 1.01 * e.live.particles.data["p"].max()
+
+
+def test_a_job_still_queued_when_the_runner_closes_ends_cancelled():
+    import threading
+
+    from app.runner import Job, Runner
+
+    started, release = threading.Event(), threading.Event()
+
+    class Blocking(Job):
+        def execute(self, should_stop):
+            started.set()
+            release.wait(5)
+
+    r = Runner("sph1d-test")
+    first = r.submit(Blocking())
+    assert started.wait(5)
+    queued = r.submit(Blocking())  # waits behind the first
+    assert not r.close(timeout=0.05)  # the first still runs
+    assert queued.finished and queued.status == "cancelled"
+    release.set()
+    r._thread.join(5)
+    assert not r.alive and first.finished
