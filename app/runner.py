@@ -179,17 +179,22 @@ class Runner:
             if self._closed:
                 raise RuntimeError("runner is closed")
             job.run_id = next(self._ids)
-            for old in (self._current, self._pending):
-                if old is not None:
-                    old.cancelled = True
-            if self._pending is not None:
-                self._pending.status = "cancelled"
+            if self._current is not None:
+                self._current.cancelled = True
+            self._drop_pending()
             self._pending = job
             if self._thread is None:
                 self._thread = threading.Thread(target=self._loop, name=self.name, daemon=True)
                 self._thread.start()
             self._cv.notify()
         return job
+
+    def _drop_pending(self):
+        """The queued job, if any, will never run: it ends here as cancelled (under _cv)."""
+        job, self._pending = self._pending, None
+        if job is not None:
+            job.cancelled = True
+            job.status, job.finished_at = "cancelled", time.perf_counter()
 
     def cancel(self):
         with self._cv:
@@ -220,12 +225,9 @@ class Runner:
         """Stop the worker; returns True when the thread has ended."""
         with self._cv:
             self._closed = True
-            for job in (self._current, self._pending):
-                if job is not None:
-                    job.cancelled = True
-            if self._pending is not None:  # never to run: it ends here
-                self._pending.status, self._pending.finished_at = "cancelled", time.perf_counter()
-                self._pending = None
+            if self._current is not None:
+                self._current.cancelled = True
+            self._drop_pending()
             self._cv.notify()
         if self._thread is not None:
             self._thread.join(timeout)

@@ -222,9 +222,10 @@ def test_side_by_side_shows_standard_sph_beside_the_new_term(explorer_factory, t
     assert e.live.twin_particles.data["p"].max() > 1.05 * 0.64039 > 1.01 * e.live.particles.data["p"].max()
 
 
-def test_a_job_still_queued_when_the_runner_closes_ends_cancelled():
-    import threading
-
+@pytest.mark.parametrize("how", ["close", "submit"])
+def test_a_job_still_queued_ends_cancelled_when_it_is_dropped(how):
+    """Closing the runner, or submitting a newer job, drops the queued one: it ends
+    cancelled with its finish time, never left 'queued'."""
     from app.runner import Job, Runner
 
     started, release = threading.Event(), threading.Event()
@@ -238,8 +239,15 @@ def test_a_job_still_queued_when_the_runner_closes_ends_cancelled():
     first = r.submit(Blocking())
     assert started.wait(5)
     queued = r.submit(Blocking())  # waits behind the first
-    assert not r.close(timeout=0.05)  # the first still runs
-    assert queued.finished and queued.status == "cancelled"
+    if how == "close":
+        assert not r.close(timeout=0.05)  # the first still runs
+    else:
+        newest = r.submit(Blocking())
+    assert queued.finished and queued.status == "cancelled" and queued.finished_at is not None
+    assert first.cancelled and not first.finished  # asked to stop; it ends at its next check
     release.set()
+    if how == "submit":
+        assert r.close(timeout=5)
+        assert newest.finished  # ran, or dropped by close
     r._thread.join(5)
     assert not r.alive and first.finished
