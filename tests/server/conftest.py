@@ -34,12 +34,7 @@ class Served:
 
     def settle_solver_threads(self, target=0, timeout=20.0):
         """Wait until no more than ``target`` solver threads are left; returns the count."""
-        end = time.time() + timeout
-        n = self.solver_threads()
-        while n > target and time.time() < end:
-            time.sleep(0.25)
-            n = self.solver_threads()
-        return n
+        return _settle(self.solver_threads, target, timeout)
 
     def rss_mb(self):
         with open(f"/proc/{self.proc.pid}/status") as f:
@@ -68,12 +63,17 @@ class Served:
 
     def settle_threads(self, target, timeout=20.0):
         """Wait until the thread count is back to ``target``; returns the last count."""
-        end = time.time() + timeout
-        n = self.threads()
-        while n > target and time.time() < end:
-            time.sleep(0.25)
-            n = self.threads()
-        return n
+        return _settle(self.threads, target, timeout)
+
+
+def _settle(count, target, timeout):
+    """Poll ``count()`` every 0.25 s until it is <= ``target`` or ``timeout`` s pass; the last count."""
+    end = time.time() + timeout
+    n = count()
+    while n > target and time.time() < end:
+        time.sleep(0.25)
+        n = count()
+    return n
 
 
 @pytest.fixture(scope="module")
