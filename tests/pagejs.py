@@ -13,13 +13,23 @@ SLIDERS = """(title) => Array.from(Bokeh.documents[0].all_models).filter((m) => 
 
 
 def wait_for(page, predicate, timeout=30.0, step=0.1):
+    """Poll ``predicate()`` until it is true; on timeout the error names what the page shows."""
     end = time.time() + timeout
     while time.time() < end:
         value = predicate()
         if value:
             return value
         page.wait_for_timeout(step * 1000)
-    raise AssertionError("condition not reached in the page")
+    raise AssertionError(f"condition not reached in {timeout:g} s; the page shows {shown(page)}")
+
+
+def shown(page):
+    """The page's URL, status line and frame time, for failure messages."""
+    try:
+        times = page.locator(".sph1d-time").all_inner_texts()
+        return f"url={page.url!r} status={status(page)!r} time={times!r}"
+    except Exception as exc:  # the page itself is gone or broken: say so
+        return f"nothing readable ({exc!r})"
 
 
 def open_page(page, url):
