@@ -25,12 +25,13 @@ from solver.export import gauges_csv, material_labels, profiles_csv
 from solver.kernels import KERNELS
 from solver.materials import MATERIALS
 
-from . import plots, query
+from . import panel_writes, plots, query
 from .live import LiveFigures
 from .runner import BatchRecord, ReferenceRecord, Runner, RunRecord
 from .study_view import StudyView
 
 log = logging.getLogger(__name__)
+panel_writes.mend()  # else a run's last updates can stay queued in Panel forever
 
 TICK_MS = 40
 LOOP_SHARE_MS = 8  # per open session: 5 sessions or fewer tick every 40 ms, 10 every 80 ms
