@@ -4,8 +4,12 @@ import os
 
 import pytest
 
+from app.devserver import split_cpus
+
 CHROMIUM = "/usr/bin/chromium"
-NICE_CHROMIUM = os.path.join(os.path.dirname(__file__), "bin", "chromium-nice")
+PINNED_CHROMIUM = os.path.join(os.path.dirname(__file__), "bin", "chromium-pinned")
+BROWSER_CPUS = split_cpus()[1]  # the load tests leave the server a CPU of its own
+os.environ.setdefault("SPH1D_BROWSER_CPUS", ",".join(map(str, BROWSER_CPUS)))
 LOCAL = ("http://localhost", "http://127.0.0.1", "ws://localhost", "ws://127.0.0.1")
 
 
@@ -13,7 +17,7 @@ LOCAL = ("http://localhost", "http://127.0.0.1", "ws://localhost", "ws://127.0.0
 def browser_type_launch_args(browser_type_launch_args):
     if not os.path.exists(CHROMIUM):
         pytest.fail(f"{CHROMIUM} is missing: run 'make chromium' (apt-get install chromium)")
-    return {**browser_type_launch_args, "executable_path": NICE_CHROMIUM,
+    return {**browser_type_launch_args, "executable_path": PINNED_CHROMIUM,
             # every page renders as a foreground tab would: a background page's layout
             # never finishes, and Panel then drops the session's updates
             "args": ["--no-sandbox", "--disable-gpu", "--disable-background-networking",

@@ -8,7 +8,7 @@ import time
 
 import pytest
 
-from app.devserver import free_port, start_server, stop_server
+from app.devserver import free_port, split_cpus, start_server, stop_server
 
 
 class Served:
@@ -79,7 +79,7 @@ def _settle(count, target, timeout):
 @pytest.fixture(scope="module")
 def served():
     port = free_port()
-    proc = start_server(port)
+    proc = start_server(port, cpus=split_cpus()[0])  # the browsers get the other CPUs
     yield Served(proc, port)
     stop_server(proc)
 

@@ -71,13 +71,13 @@ def test_ten_concurrent_sessions_each_see_only_their_own_runs(context, guarded, 
         assert page.evaluate(SLIDER, "alpha_rho") == pytest.approx(alphas[k])
         np.testing.assert_allclose(shown["p"], final.p, rtol=1e-9, atol=1e-12)  # its own run, to the end
         _only_cdn_stylesheets(page)
+    where = f"server on CPU {served.proc.cpus}" if served.proc.cpus else "server and browsers sharing the CPUs"
     for name, probe in (("opening the pages", opening), ("running", running)):
         t = 1000 * np.array(probe.times)
-        print(f"/liveness while {name}: {t.size} probes, median {np.median(t):.1f} ms, "
+        print(f"/liveness while {name} ({where}): {t.size} probes, median {np.median(t):.1f} ms, "
               f"p95 {np.percentile(t, 95):.1f} ms, max {t.max():.1f} ms")
-        # it always answers, and never stalls for seconds; the 200 ms p95 target is a
-        # measured figure (README), not a timed assertion: on two cores the ten test
-        # browsers compete with the server for the CPU
+        # it always answers and never stalls for seconds; the 200 ms p95 target is a
+        # measured figure (README), not a timed assertion (speed targets are benchmarks)
         assert probe.failures == [] and len(probe.times) > 50 and max(probe.times) < 5.0
     with_sessions, solvers = served.threads(), served.solver_threads()
     for page in pages:
