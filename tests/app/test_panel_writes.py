@@ -7,8 +7,8 @@ and the newly scheduled dispatch finds no block and returns without writing.
 """
 
 import asyncio
+import concurrent.futures
 
-import pytest
 import tornado.locks
 from bokeh.document import Document
 from panel.io import document as pdoc
@@ -60,8 +60,9 @@ def _race():
             getattr(pdoc, name, {}).pop(doc, None)
 
     pdoc.extra_socket_handlers[_Socket] = write
-    try:
-        asyncio.run(scenario())
+    try:  # a loop of its own, in a thread: the browser tests' Playwright may run one here
+        with concurrent.futures.ThreadPoolExecutor(1) as pool:
+            pool.submit(asyncio.run, scenario()).result(timeout=30)
     finally:
         pdoc.extra_socket_handlers.pop(_Socket, None)
     return written

@@ -6,7 +6,7 @@ import time
 
 import numpy as np
 import pytest
-from conftest import LivenessProbe
+from liveness import LivenessProbe
 from pagejs import SET_SLIDER, SLIDER, at_end, open_page, profile, status, wait_for
 
 import solver

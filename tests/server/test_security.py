@@ -42,10 +42,14 @@ def test_make_serve_binds_localhost_unless_told():
 def test_nothing_from_the_browser_is_evaluated_or_opened():
     """The app never calls eval/exec/compile/__import__ or open(); the URL parser maps
     known names to typed parameters (tests/solver/test_fuzz.py fuzzes it)."""
-    for path in sorted((ROOT / "app").glob("*.py")):
+    # app/devserver.py starts `panel serve` for the tests and benchmarks (it reads the
+    # server's log file); the served app never imports it
+    served_app = [p for p in sorted((ROOT / "app").glob("*.py")) if p.name != "devserver.py"]
+    for path in served_app:
         tree = ast.parse(path.read_text())
         calls = {n.func.id for n in ast.walk(tree) if isinstance(n, ast.Call) and isinstance(n.func, ast.Name)}
         assert not calls & {"eval", "exec", "compile", "__import__", "open"}, path.name
+        assert "devserver" not in path.read_text(), path.name
     for path in sorted((ROOT / "solver").rglob("*.py")):
         tree = ast.parse(path.read_text())
         calls = {n.func.id for n in ast.walk(tree) if isinstance(n, ast.Call) and isinstance(n.func, ast.Name)}
