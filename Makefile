@@ -8,7 +8,7 @@ PORT ?= 5006
 ADDRESS ?= localhost
 export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba-cache
 
-.PHONY: serve test test-fast test-panel110 chromium bench clean
+.PHONY: serve test test-fast test-panel110 chromium bench screenshot clean
 
 $(STAMP): pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -40,6 +40,11 @@ test-panel110: chromium
 	.venv312/bin/python -m pip install --quiet --upgrade pip
 	.venv312/bin/python -m pip install --quiet -e ".[test]"
 	NUMBA_CACHE_DIR=$(CURDIR)/.numba-cache-312 .venv312/bin/python -m pytest -q
+
+# the README's picture, taken by the first browser test (other runs write to a temporary folder)
+screenshot: $(STAMP) chromium
+	SPH1D_SCREENSHOT=$(CURDIR)/docs/screenshot.png $(BIN)/python -m pytest -q \
+		tests/browser/test_explorer_page.py::test_page_loads_runs_and_fills_the_gauge_plot
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/solver_speed.py

@@ -1,5 +1,6 @@
 """The served explorer in a real browser: data really changes in the page's Bokeh models."""
 
+import os
 import re
 from pathlib import Path
 
@@ -8,10 +9,9 @@ from pagejs import CDS, SLIDER, SLIDERS, at_end, open_page, profile, wait_for
 
 pytestmark = pytest.mark.browser
 
-SCREENSHOT = Path(__file__).resolve().parents[2] / "docs" / "screenshot.png"
 
 
-def test_page_loads_runs_and_fills_the_gauge_plot(page, server):
+def test_page_loads_runs_and_fills_the_gauge_plot(page, server, tmp_path):
     open_page(page, f"{server}/explorer")
     # the default preset (al-glass-al, t_end = 0.75, dt = 1e-4) starts at once
     gauges = wait_for(page, lambda: (lambda d: d if d and len(d["A"]) >= 7501 else None)(
@@ -24,9 +24,10 @@ def test_page_loads_runs_and_fills_the_gauge_plot(page, server):
     wait_for(page, lambda: at_end(page, "t = 0.7500"), timeout=20)
     assert page.errors == [], page.errors
     assert page.blocked == [], page.blocked
-    SCREENSHOT.parent.mkdir(exist_ok=True)
-    page.screenshot(path=str(SCREENSHOT))
-    assert SCREENSHOT.stat().st_size > 50_000
+    # `make screenshot` sets SPH1D_SCREENSHOT=docs/screenshot.png (the README's picture)
+    shot = Path(os.environ.get("SPH1D_SCREENSHOT") or tmp_path / "screenshot.png")
+    page.screenshot(path=str(shot))
+    assert shot.stat().st_size > 50_000
 
 
 def test_alpha_rho_slider_changes_the_plotted_data(page, server):
