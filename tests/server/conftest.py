@@ -83,8 +83,16 @@ def served():
 
 
 @pytest.fixture
-def probe(served):
-    p = LivenessProbe(f"http://127.0.0.1:{served.port}")
-    p.start()
-    yield p
-    p.stop()
+def new_probe(served):
+    """Makes started probes; any the test has not stopped (it failed) stop at teardown."""
+    made = []
+
+    def make():
+        p = LivenessProbe(served.url)
+        p.start()
+        made.append(p)
+        return p
+
+    yield make
+    for p in made:
+        p.stop()

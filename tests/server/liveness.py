@@ -6,9 +6,10 @@ import sys
 import tempfile
 
 _PROBE = """
-import sys, time, urllib.request
+import os, sys, time, urllib.request
 url, out = sys.argv[1], open(sys.argv[2], "w", buffering=1)
-while True:
+parent = os.getppid()
+while os.getppid() == parent:  # ends with the test process, however that ends
     t0 = time.perf_counter()
     try:
         with urllib.request.urlopen(url, timeout=5) as r:
@@ -28,11 +29,15 @@ class LivenessProbe:
         self.url = url + "/liveness"
         self._log = tempfile.NamedTemporaryFile("r", suffix=".probe", delete=False)
         self.times, self.failures = [], []
+        self._proc = None
 
     def start(self):
         self._proc = subprocess.Popen([sys.executable, "-c", _PROBE, self.url, self._log.name])
 
     def stop(self):
+        """Stop asking and read the answers; once only (later calls do nothing)."""
+        if self._proc is None or self._proc.returncode is not None:
+            return
         self._proc.terminate()
         self._proc.wait(10)
         for line in open(self._log.name).read().splitlines():

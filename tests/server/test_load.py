@@ -6,7 +6,6 @@ import time
 
 import numpy as np
 import pytest
-from liveness import LivenessProbe
 from pagejs import SET_SLIDER, SLIDER, at_end, open_page, profile, status, wait_for
 
 import solver
@@ -39,19 +38,17 @@ def _run_id(page):
     return int(m.group(1)) if m else None
 
 
-def test_ten_concurrent_sessions_each_see_only_their_own_runs(context, guarded, served):
+def test_ten_concurrent_sessions_each_see_only_their_own_runs(context, guarded, served, new_probe):
     _warm_session(context, guarded, served)
     baseline = served.steady_threads()
-    opening = LivenessProbe(served.url)
-    opening.start()
+    opening = new_probe()
     pages = []
     for k in range(SESSIONS):
         page = guarded(context.new_page())
         open_page(page, f"{served.url}/explorer?preset=test-case&n_per_length={100 + 20 * k}")
         pages.append(page)
     opening.stop()
-    running = LivenessProbe(served.url)  # while all ten sessions move sliders and run
-    running.start()
+    running = new_probe()  # while all ten sessions move sliders and run
     alphas = {}
     for r in range(6):  # six slider moves per session, all sessions running at once
         for k, page in enumerate(pages):
