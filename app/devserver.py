@@ -55,15 +55,21 @@ def start_server(port, extra=(), timeout=120, cpus=None):
     deadline = time.time() + timeout
     while time.time() < deadline:
         if proc.poll() is not None:
-            raise RuntimeError("panel serve exited:\n" + server_log(proc))
+            _give_up(proc, "panel serve exited")
         try:
             with urllib.request.urlopen(f"http://127.0.0.1:{port}/liveness", timeout=2) as r:
                 if r.status == 200:
                     return proc
         except OSError:
             time.sleep(0.3)
-    proc.kill()
-    raise RuntimeError(f"panel serve did not answer /liveness within {timeout} s:\n" + server_log(proc))
+    _give_up(proc, f"panel serve did not answer /liveness within {timeout} s")
+
+
+def _give_up(proc, why):
+    """Stop the server and remove its log file, raising with what it wrote."""
+    text = server_log(proc)
+    stop_server(proc)
+    raise RuntimeError(f"{why}:\n{text}")
 
 
 def server_log(proc):
@@ -81,5 +87,5 @@ def stop_server(proc):
         proc.wait(10)
     try:
         os.unlink(proc.log_path)
-    except (AttributeError, OSError):
+    except OSError:
         pass

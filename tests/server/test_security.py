@@ -46,10 +46,10 @@ def test_nothing_from_the_browser_is_evaluated_or_opened():
     # server's log file); the served app never imports it
     served_app = [p for p in sorted((ROOT / "app").glob("*.py")) if p.name != "devserver.py"]
     for path in served_app:
-        tree = ast.parse(path.read_text())
-        calls = {n.func.id for n in ast.walk(tree) if isinstance(n, ast.Call) and isinstance(n.func, ast.Name)}
+        text = path.read_text()
+        calls = {n.func.id for n in ast.walk(ast.parse(text)) if isinstance(n, ast.Call) and isinstance(n.func, ast.Name)}
         assert not calls & {"eval", "exec", "compile", "__import__", "open"}, path.name
-        assert "devserver" not in path.read_text(), path.name
+        assert "devserver" not in text, path.name
     for path in sorted((ROOT / "solver").rglob("*.py")):
         tree = ast.parse(path.read_text())
         calls = {n.func.id for n in ast.walk(tree) if isinstance(n, ast.Call) and isinstance(n.func, ast.Name)}
