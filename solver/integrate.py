@@ -22,8 +22,11 @@ SimulationError.
 
 import math
 
+import numpy as np
+
 from ._jit import jit
-from .rates import compute_rates
+from .rates import rates_into
+from .rates_scalar import scalar_rates_into
 
 OK, NOT_FINITE, DENSITY_NONPOSITIVE, H_NONPOSITIVE, ORDER_LOST = range(5)
 
@@ -47,52 +50,64 @@ def check_state(x, rho_h, u_h, h_h):
     return OK, -1
 
 
-@jit
-def advance(x, rho_h, u_h, h_h, drho, du, dh, rho, u, h, m, rho0, c,
-            n_steps, dt, dt_prev, first, kind, cutoff, all_pairs,
-            alpha_rho, alpha_u, beta_u, variable_h, gauge_idx, gauge_u):
-    """Advance ``n_steps`` leapfrog steps of size ``dt`` in place.
+def _make_advance(rates):
+    """The leapfrog loop around one pair loop (``rates``: ``rates_into`` or
+    the scalar reference's ``scalar_rates_into``)."""
 
-    ``rho, u, h`` are scratch arrays for the full-step values. ``gauge_u``
-    (n_steps, n_gauges) receives the gauge velocities after each step.
-    Returns (status, steps_done, particle, pairs_evaluated).
-    """
-    n = x.shape[0]
-    pairs = 0
-    for s in range(n_steps):
-        if first and s == 0:
+    @jit
+    def advance(x, rho_h, u_h, h_h, drho, du, dh, rho, u, h, m, rho0, c,
+                n_steps, dt, dt_prev, first, kind, cutoff, all_pairs,
+                alpha_rho, alpha_u, beta_u, variable_h, gauge_idx, gauge_u):
+        """Advance ``n_steps`` leapfrog steps of size ``dt`` in place.
+
+        ``rho, u, h`` are scratch arrays for the full-step values. ``gauge_u``
+        (n_steps, n_gauges) receives the gauge velocities after each step.
+        Returns (status, steps_done, particle, pairs_evaluated).
+        """
+        n = x.shape[0]
+        work = np.empty((7, n))
+        pairs = 0
+        for s in range(n_steps):
+            if first and s == 0:
+                for i in range(n):
+                    rho[i] = rho_h[i]
+                    u[i] = u_h[i]
+                    h[i] = h_h[i]
+                kick = 0.5 * dt
+            else:
+                half = 0.5 * dt_prev
+                for i in range(n):
+                    rho[i] = rho_h[i] + half * drho[i]
+                    u[i] = u_h[i] + half * du[i]
+                    h[i] = h_h[i] + half * dh[i]
+                kick = 0.5 * (dt_prev + dt)
+            pairs += rates(work, x, rho, u, h, m, rho0, c, kind, cutoff, all_pairs,
+                                alpha_rho, alpha_u, beta_u, variable_h, drho, du, dh)
+            bad = False
             for i in range(n):
-                rho[i] = rho_h[i]
-                u[i] = u_h[i]
-                h[i] = h_h[i]
-            kick = 0.5 * dt
-        else:
-            half = 0.5 * dt_prev
-            for i in range(n):
-                rho[i] = rho_h[i] + half * drho[i]
-                u[i] = u_h[i] + half * du[i]
-                h[i] = h_h[i] + half * dh[i]
-            kick = 0.5 * (dt_prev + dt)
-        pairs += compute_rates(x, rho, u, h, m, rho0, c, kind, cutoff, all_pairs,
-                               alpha_rho, alpha_u, beta_u, variable_h, drho, du, dh)
-        bad = False
-        for i in range(n):
-            rho_h[i] += kick * drho[i]
-            u_h[i] += kick * du[i]
-            h_h[i] += kick * dh[i]
-            x[i] += dt * u_h[i]
-            # one cheap test per particle; the detailed diagnosis only on failure
-            bad |= not (rho_h[i] > 0.0 and h_h[i] > 0.0 and abs(u_h[i]) < 1e300)
-            if i > 0:
-                bad |= not (x[i] > x[i - 1])
-        dt_prev = dt
-        for g in range(gauge_idx.shape[0]):
-            k = gauge_idx[g]
-            gauge_u[s, g] = u_h[k] + 0.5 * dt * du[k]
-        if bad:
-            status, particle = check_state(x, rho_h, u_h, h_h)
-            return status, s + 1, particle, pairs
-    return OK, n_steps, -1, pairs
+                rho_h[i] += kick * drho[i]
+                u_h[i] += kick * du[i]
+                h_h[i] += kick * dh[i]
+                x[i] += dt * u_h[i]
+                # one cheap test per particle; the detailed diagnosis only on failure
+                bad |= not (rho_h[i] > 0.0 and h_h[i] > 0.0 and abs(u_h[i]) < 1e300)
+                if i > 0:
+                    bad |= not (x[i] > x[i - 1])
+            dt_prev = dt
+            for g in range(gauge_idx.shape[0]):
+                k = gauge_idx[g]
+                gauge_u[s, g] = u_h[k] + 0.5 * dt * du[k]
+            if bad:
+                status, particle = check_state(x, rho_h, u_h, h_h)
+                return status, s + 1, particle, pairs
+        return OK, n_steps, -1, pairs
+
+    return advance
+
+
+#: the solver's leapfrog (SIMD pair loop), and the same with the scalar reference loop
+advance = _make_advance(rates_into)
+advance_scalar = _make_advance(scalar_rates_into)
 
 
 @jit

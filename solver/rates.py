@@ -6,10 +6,20 @@ c_ij = (c_i + c_j)/2, rho_ij = (rho_i + rho_j)/2. Everything is
 non-dimensional (PHYSICS.md, "Scales"): x in units of L, u of u_impact,
 rho of the projectile's density, p of rho_ref u_impact^2.
 
-Each pair is visited once (j > i in the particle order, which the
-integrator keeps sorted in x) and its contribution is added to both
-particles with the antisymmetry of dw_ij, so total momentum is conserved to
-round-off (tested).
+Each pair is visited once and its contribution is added to both particles
+with the antisymmetry of dw_ij, so total momentum is conserved to round-off
+(tested).
+
+The pair loop is an offset sweep, so that LLVM compiles it to SIMD
+instructions (AVX2 here: four pairs per instruction). The integrator keeps
+the particles sorted in x, so the pairs inside the cut-off are (i, i + k)
+for k = 1..K, where K is the largest index offset still inside the reach.
+For each k, one contiguous loop over i evaluates all pairs (i, i + k), with
+the cut-off as a mask (a select, not a branch), adds i's share in place and
+writes j's share into a temporary; a second loop adds the temporaries into
+i + k. Every ``if`` in the pair terms is a select and the Gaussian's exp is
+a polynomial (``kernels.exp_neg``). ``rates_scalar.py`` keeps the scalar
+loop it replaced, and a test holds the two to 1e-12.
 """
 
 import math
@@ -17,7 +27,7 @@ import math
 import numpy as np
 
 from ._jit import jit
-from .kernels import w_dw
+from .kernels import CUBIC, GAUSSIAN, PAIR_KERNELS, QUADRATIC, QUARTIC
 
 
 @jit
@@ -35,28 +45,188 @@ def continuity_ij(u_ij, dw_ij):
 
 
 @jit
-def density_diffusion_ij(alpha_rho, p_i, p_j, c_ij, x_ij, dw_ij):
+def density_diffusion_ij(alpha_rho, p_i, p_j, inv_c_ij, x_ij, dw_ij):
     """The paper's new term (eq. 22 with Phi_ij of eq. 24) per unit (m_j/rho_j):
     Drho_i/Dt += alpha_rho (p_i - p_j)/c_ij (m_j/rho_j) r_ij dw_ij,
-    r_ij = sign(x_ij). In 1D r_ij dw_ij = -|dw_ij| <= 0, so the term is a
-    diffusion of pressure: it lowers rho_i where p_i > p_j."""
+    r_ij = sign(x_ij); the caller passes inv_c_ij = 1/c_ij. In 1D
+    r_ij dw_ij = -|dw_ij| <= 0, so the term is a diffusion of pressure: it
+    lowers rho_i where p_i > p_j."""
     r_ij = 1.0 if x_ij >= 0.0 else -1.0
-    return alpha_rho * (p_i - p_j) / c_ij * r_ij * dw_ij
+    return alpha_rho * (p_i - p_j) * inv_c_ij * r_ij * dw_ij
 
 
 @jit
-def viscosity_ij(alpha_u, beta_u, x_ij, u_ij, h_ij, rho_ij, c_ij):
+def viscosity_den(x_ij, h_ij):
+    """The denominator of mu_ij (eq. 16b): x_ij^2 + 0.01 h_ij^2 (> 0)."""
+    return x_ij * x_ij + 0.01 * h_ij * h_ij
+
+
+@jit
+def viscosity_ij(alpha_u, beta_u, x_ij, u_ij, h_ij, rho_ij, c_ij, inv_den):
     """Monaghan artificial viscosity as a pressure (eq. 16 read as in
     PHYSICS.md): Pi_ij = rho_ij (-alpha_u c_ij mu_ij + beta_u mu_ij^2) for
     approaching pairs (u_ij x_ij < 0), else 0, with
-    mu_ij = h_ij u_ij x_ij / (x_ij^2 + 0.01 h_ij^2) (eq. 16b). The printed
-    eq. 16a divides by rho_ij (the form for the p/rho^2 momentum equation);
+    mu_ij = h_ij u_ij x_ij / (x_ij^2 + 0.01 h_ij^2) (eq. 16b); the caller
+    passes inv_den = 1/viscosity_den(x_ij, h_ij). The printed eq. 16a
+    divides by rho_ij (the form for the p/rho^2 momentum equation);
     multiplied by rho_ij^2 it has the units of the p_i + p_j sum of eq. 13."""
     ux = u_ij * x_ij
-    if ux >= 0.0:
-        return 0.0
-    mu = h_ij * ux / (x_ij * x_ij + 0.01 * h_ij * h_ij)
-    return rho_ij * (-alpha_u * c_ij * mu + beta_u * mu * mu)
+    mu = h_ij * ux * inv_den
+    pi_ij = rho_ij * (-alpha_u * c_ij * mu + beta_u * mu * mu)
+    return pi_ij if ux < 0.0 else 0.0
+
+
+@jit
+def pair_reciprocals(x_ij, h_ij, c_ij):
+    """(1/h_ij, 1/viscosity_den, 1/c_ij) from one division: a vector
+    division costs as much as ~10 multiplications, and a pair needs three.
+    All three factors are > 0 and of order 1e-8..1, far from overflow."""
+    den = viscosity_den(x_ij, h_ij)
+    r = 1.0 / (h_ij * den * c_ij)
+    return r * den * c_ij, r * h_ij * c_ij, r * h_ij * den
+
+
+def _make_sweep(pair_kernel):
+    """The loop over the pairs (i, i + k), lo <= i < hi, of one offset k, for one kernel.
+
+    Made once per kernel (``SWEEPS``) so that the kernel is inlined and the
+    loop has no branch on the kernel id."""
+
+    @jit
+    def sweep(k, lo, hi, x, rho, u, h, p, vol, c, limit, alpha_rho, alpha_u, beta_u,
+              drho, du, tr, tu):
+        """Add the pairs (i, i + k), lo <= i < hi, with |x_ij| < limit h_ij: i's
+        terms into drho, du, j's into tr, tu, then tr, tu into drho, du at
+        i + k. Returns the number of pairs."""
+        # views of the i and j = i + k sides: every index is the loop counter,
+        # which Numba knows is >= 0, so no wraparound select breaks the
+        # contiguous loads into gathers
+        a, b = slice(lo, hi), slice(lo + k, hi + k)
+        x_i, x_j, h_i, h_j, u_i, u_j = x[a], x[b], h[a], h[b], u[a], u[b]
+        rho_i, rho_j, p_i, p_j, vol_i, vol_j = rho[a], rho[b], p[a], p[b], vol[a], vol[b]
+        c_i, c_j, drho_i, du_i, drho_j, du_j = c[a], c[b], drho[a], du[a], drho[b], du[b]
+        pairs = 0
+        m = hi - lo
+        for i in range(m):
+            x_ij = x_i[i] - x_j[i]
+            h_ij = 0.5 * (h_i[i] + h_j[i])
+            c_ij = 0.5 * (c_i[i] + c_j[i])
+            inside = -x_ij < limit * h_ij
+            inv_h, inv_den, inv_c = pair_reciprocals(x_ij, h_ij, c_ij)
+            w_ij, dw = pair_kernel(x_ij, inv_h)
+            dw_ij = dw if inside else 0.0
+            pairs += 1 if inside else 0
+            u_ij = u_i[i] - u_j[i]
+            cont = continuity_ij(u_ij, dw_ij)
+            diff = density_diffusion_ij(alpha_rho, p_i[i], p_j[i], inv_c, x_ij, dw_ij)
+            pi_ij = viscosity_ij(alpha_u, beta_u, x_ij, u_ij, h_ij, 0.5 * (rho_i[i] + rho_j[i]),
+                                 c_ij, inv_den)
+            f_ij = (p_i[i] + p_j[i] + pi_ij) * dw_ij
+            # for j the same expressions with i <-> j: cont keeps its sign,
+            # diff and f_ij change it (dw_ij is odd)
+            drho_i[i] += vol_j[i] * (rho_i[i] * cont + diff)
+            du_i[i] += vol_j[i] * f_ij
+            tr[i] = vol_i[i] * (rho_j[i] * cont - diff)
+            tu[i] = -vol_i[i] * f_ij
+        for i in range(m):
+            drho_j[i] += tr[i]
+            du_j[i] += tu[i]
+        return pairs
+
+    return sweep
+
+
+#: indexed by kernel id, like kernels.PAIR_KERNELS
+SWEEPS = tuple(_make_sweep(kernel) for kernel in PAIR_KERNELS)
+_gaussian, _cubic, _quartic, _quadratic, _truncated_gaussian = SWEEPS
+
+
+@jit
+def offset_ranges(x, h, cutoff, low, off, lo, hi):
+    """For x sorted: K, the largest index offset j - i of a pair inside the
+    cut-off, x_j - x_i < cutoff (h_i + h_j)/2, and for each k <= K the range
+    lo[k] <= i < hi[k] of the i that have such a pair at offset k or more
+    (the sweep of offset k skips the rest: offsets above the bulk's occur
+    only near interfaces, where h jumps). O(N + K). ``low``, ``off``, ``lo``
+    and ``hi`` are scratch arrays of N entries.
+
+    The condition reads a_j < b_i with a_j = x_j - cutoff h_j/2 and
+    b_i = x_i + cutoff h_i/2. The suffix minimum low_j = min(a_j, a_j+1, ...)
+    is non-decreasing, so the last j with a_j < b_i is the last j with
+    low_j < b_i; a pointer walks to it from the previous particle's. b is
+    widened by 1e-9 relative: a range may then include an empty slot (it is
+    masked), never miss a pair.
+    """
+    n = x.shape[0]
+    m = math.inf
+    for j in range(n - 1, -1, -1):
+        m = min(m, x[j] - 0.5 * cutoff * h[j])
+        low[j] = m
+    k_max = 0
+    j = 0
+    for i in range(n):
+        b = x[i] + 0.5 * cutoff * h[i] * (1.0 + 1e-9)
+        while j + 1 < n and low[j + 1] < b:
+            j += 1
+        while j > 0 and low[j] >= b:
+            j -= 1
+        # i's largest offset is j - i: the first i to reach a new offset opens its range
+        while k_max < j - i:
+            k_max += 1
+            lo[k_max] = i
+        off[i] = j - i
+    k = 0
+    for i in range(n - 1, -1, -1):
+        while k < off[i]:
+            k += 1
+            hi[k] = i + 1
+    return k_max
+
+
+@jit
+def _sweep(kind, k, lo, hi, x, rho, u, h, p, vol, c, limit, alpha_rho, alpha_u, beta_u,
+           drho, du, tr, tu):
+    args = (k, lo, hi, x, rho, u, h, p, vol, c, limit, alpha_rho, alpha_u, beta_u,
+            drho, du, tr, tu)
+    if kind == GAUSSIAN:
+        return _gaussian(*args)
+    if kind == CUBIC:
+        return _cubic(*args)
+    if kind == QUARTIC:
+        return _quartic(*args)
+    if kind == QUADRATIC:
+        return _quadratic(*args)
+    return _truncated_gaussian(*args)
+
+
+@jit
+def rates_into(work, x, rho, u, h, m, rho0, c, kind, cutoff, all_pairs,
+               alpha_rho, alpha_u, beta_u, variable_h, drho, du, dh):
+    """``compute_rates`` with its scratch space passed in: ``work`` is a
+    (7, N) array, so that the integrator allocates it once per chunk."""
+    n = x.shape[0]
+    p, vol, inv_rho, tr, tu = work[0], work[1], work[2], work[3], work[4]
+    for i in range(n):
+        drho[i] = 0.0
+        du[i] = 0.0
+        p[i] = pressure(rho[i], rho0[i], c[i])
+        inv_rho[i] = 1.0 / rho[i]
+        vol[i] = m[i] * inv_rho[i]
+    lo, hi = work[5].view(np.int64), work[6].view(np.int64)
+    if all_pairs:
+        k_max, limit = n - 1, math.inf
+        for k in range(1, n):
+            lo[k], hi[k] = 0, n - k
+    else:
+        k_max, limit = offset_ranges(x, h, cutoff, tr, tu, lo, hi), cutoff
+    pairs = 0
+    for k in range(1, k_max + 1):
+        pairs += _sweep(kind, k, lo[k], hi[k], x, rho, u, h, p, vol, c, limit,
+                        alpha_rho, alpha_u, beta_u, drho, du, tr, tu)
+    for i in range(n):
+        du[i] = -du[i] * inv_rho[i]
+        dh[i] = -h[i] * inv_rho[i] * drho[i] if variable_h else 0.0
+    return pairs
 
 
 @jit
@@ -66,65 +236,12 @@ def compute_rates(x, rho, u, h, m, rho0, c, kind, cutoff, all_pairs,
     dh/dt (eq. 20a) at the state (x, rho, u, h). Returns the number of pairs
     evaluated.
 
-    Neighbours: with ``all_pairs`` every pair is summed, as in the paper.
-    Otherwise the pair sum keeps |x_ij| < cutoff h_ij; because x is sorted the
-    sweep over j > i stops at the first j with x_j - x_i >= cutoff
-    (h_i + max h)/2, which bounds every h_ij from above: O(N) per step.
+    Neighbours: with ``all_pairs`` every pair is summed, as in the paper
+    (K = N - 1, no mask). Otherwise the pair sum keeps |x_ij| < cutoff h_ij,
+    the same pairs as the scalar loop: O(N K) per step.
     """
-    n = x.shape[0]
-    p = np.empty(n)
-    vol = np.empty(n)
-    hmax = 0.0
-    for i in range(n):
-        drho[i] = 0.0
-        du[i] = 0.0
-        p[i] = pressure(rho[i], rho0[i], c[i])
-        vol[i] = m[i] / rho[i]
-        if h[i] > hmax:
-            hmax = h[i]
-    pairs = 0
-    for i in range(n):
-        p_i = p[i]
-        v_i = vol[i]
-        rho_i = rho[i]
-        reach = cutoff * 0.5 * (h[i] + hmax)
-        # i's sums live in registers; only j's entries go through memory
-        drho_i = 0.0
-        du_i = 0.0
-        for j in range(i + 1, n):
-            x_ij = x[i] - x[j]
-            h_ij = 0.5 * (h[i] + h[j])
-            if not all_pairs:
-                if -x_ij >= reach:
-                    break
-                if -x_ij >= cutoff * h_ij:
-                    continue
-            w_ij, dw_ij = w_dw(kind, x_ij, h_ij)
-            pairs += 1
-            p_j = p[j]
-            v_j = vol[j]
-            u_ij = u[i] - u[j]
-            c_ij = 0.5 * (c[i] + c[j])
-            # continuity: rho_i v_j u_ij dw_ij for i, rho_j v_i u_ij dw_ij for j
-            cont = continuity_ij(u_ij, dw_ij)
-            drho_i += rho_i * v_j * cont
-            drho[j] += rho[j] * v_i * cont
-            if alpha_rho != 0.0:
-                diff = density_diffusion_ij(alpha_rho, p_i, p_j, c_ij, x_ij, dw_ij)
-                # for j the same expression with i <-> j: p and r_ij dw_ij swap sign twice
-                drho_i += v_j * diff
-                drho[j] -= v_i * diff
-            pi_ij = viscosity_ij(alpha_u, beta_u, x_ij, u_ij, h_ij,
-                                 0.5 * (rho_i + rho[j]), c_ij)
-            f_ij = (p_i + p_j + pi_ij) * dw_ij
-            du_i += v_j * f_ij
-            du[j] -= v_i * f_ij
-        drho[i] += drho_i
-        du[i] += du_i
-    for i in range(n):
-        du[i] = -du[i] / rho[i]
-        dh[i] = -h[i] / rho[i] * drho[i] if variable_h else 0.0
-    return pairs
+    return rates_into(np.empty((7, x.shape[0])), x, rho, u, h, m, rho0, c, kind, cutoff,
+                      all_pairs, alpha_rho, alpha_u, beta_u, variable_h, drho, du, dh)
 
 
 @jit

@@ -28,6 +28,9 @@ _CAUSES = {
 }
 
 
+_ADVANCE = {"simd": integrate.advance, "scalar": integrate.advance_scalar}
+
+
 def body_names(config):
     """Display names: 'projectile (gamma)', 'layer 1 (alpha)', ..."""
     names = [f"projectile ({config.projectile.name})" if config.projectile.name else "projectile"]
@@ -53,14 +56,20 @@ def _failure(config, parts, status, step, t, particle, x):
                            layer=where, cause=cause)
 
 
-def simulate(config, on_frame=None, should_stop=None, keep_frames=True):
+def simulate(config, on_frame=None, should_stop=None, keep_frames=True, pair_loop="simd"):
     """Run ``config`` to ``config.t_end``; see Result for what comes back.
+
+    pair_loop: "simd" (the solver's vectorised loop, ``rates.py``) or
+    "scalar" (the reference loop it is tested and benchmarked against).
 
     on_frame(frame): called with every output Frame (also t = 0) as the run goes.
     should_stop(): polled between chunks; True ends the run early with
     ``Result.cancelled`` set. Raises SimulationError if the run goes unstable.
     """
     started = time.perf_counter()
+    if pair_loop not in _ADVANCE:
+        raise ValueError(f"pair_loop must be one of {', '.join(_ADVANCE)}, got {pair_loop!r}")
+    advance = _ADVANCE[pair_loop]
     parts = initial_particles(config)
     n = parts.x.shape[0]
     kind, support = KERNELS[config.kernel]
@@ -112,7 +121,7 @@ def simulate(config, on_frame=None, should_stop=None, keep_frames=True):
             steps = max(1, math.ceil(span / cfl_dt(h_h, parts.c, config.omega)))
             dt = span / steps
         chunk_u = np.empty((steps, gi.shape[0]))
-        status, done, particle, chunk_pairs = integrate.advance(
+        status, done, particle, chunk_pairs = advance(
             x, rho_h, u_h, h_h, drho, du, dh, rho, u, h, m, parts.rho0, parts.c,
             steps, dt, dt_prev, first, kind, cutoff, all_pairs,
             alpha_rho, config.alpha_u, config.beta_u, config.variable_h, gi, chunk_u)
