@@ -13,7 +13,7 @@ export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba-cache
 $(STAMP): pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e ".[test]"
+	$(BIN)/python -m pip install --quiet -e ".[all,test]"
 	@touch $(STAMP)
 
 serve: $(STAMP)
@@ -28,7 +28,7 @@ test: $(STAMP) chromium
 	$(BIN)/python -m pytest -q
 
 test-fast: $(STAMP)
-	$(BIN)/python -m pytest -q -m "not browser and not image"
+	$(BIN)/python -m pytest -q -m "not browser and not image and not install"
 
 # The same suite on Python 3.12+, where pip resolves Panel 1.10 (Panel 1.9 on 3.11).
 # a Python 3.12+ for Panel 1.10: on PATH, or one of pyenv's (lazy: only this target looks)
@@ -38,7 +38,7 @@ test-panel110: chromium
 	@test -n "$(PY312)" || { echo "no Python 3.12+ found: install one, or pass PY312=/path/to/python3.12"; exit 2; }
 	@test -x .venv312/bin/python || $(PY312) -m venv .venv312
 	.venv312/bin/python -m pip install --quiet --upgrade pip
-	.venv312/bin/python -m pip install --quiet -e ".[test]"
+	.venv312/bin/python -m pip install --quiet -e ".[all,test]"
 	NUMBA_CACHE_DIR=$(CURDIR)/.numba-cache-312 .venv312/bin/python -m pytest -q
 
 # the README's picture, taken by the first browser test (other runs write to a temporary folder)

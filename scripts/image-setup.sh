@@ -8,7 +8,7 @@ set -eu
 PY=${1:-python3}
 CACHE=${2:-/var/cache/sph1d-numba}
 cd "$(dirname "$0")/.."
-"$PY" -m pip install --no-cache-dir --quiet .
+"$PY" -m pip install --no-cache-dir --quiet ".[app]"
 mkdir -p "$CACHE"
 # Numba keys its cache by source file: compile for the files the server imports.
 # app/explorer.py puts this folder first on sys.path, and so does `python -c` here.

@@ -8,8 +8,9 @@
     sph1d study FILE.toml --out PATH.nc|PATH.zarr [--workers N | --scheduler ADDR] [--batch-size B]
     sph1d calibrate CASE --out PATH.nc [--gaps G,G,...] [--alphas A0:A1:STEP] [--tol 0.02]
 
-Every error is one line on stderr and a non-zero exit: 2 for bad input,
-1 for an unstable run, 130 when interrupted.
+Every error is one line on stderr and a non-zero exit: 2 for bad input or a
+missing extra (``study``, ``calibrate`` and ``figures`` need one; the message
+names the pip install), 1 for an unstable run, 130 when interrupted.
 """
 
 import argparse
@@ -20,6 +21,7 @@ import numpy as np
 
 from .cases import DESCRIPTIONS, PRESETS, load_case
 from .errors import ConfigError, SimulationError
+from .extras import MissingExtra, need
 from .export import gauges_csv, material_labels, profiles_csv
 from .simulate import simulate
 
@@ -190,6 +192,7 @@ def _figures(args):
     if not 100 <= args.cells <= 20000:
         raise ConfigError(f"--cells must be in [100, 20000], got {args.cells}")
     # matplotlib lives outside solver/, which stays free of plotting imports
+    need("figures", "sph1d figures")
     from figures.paper import make_all
     for png in make_all(args.out, args.cells):
         print(png)
@@ -295,6 +298,9 @@ def main(argv=None):
         return _run(args)
     except ConfigError as exc:
         print(f"sph1d: error: {exc}", file=sys.stderr)
+        return 2
+    except MissingExtra as exc:
+        print(f"sph1d: {exc}", file=sys.stderr)
         return 2
     except SimulationError as exc:
         print(f"sph1d: {exc}", file=sys.stderr)

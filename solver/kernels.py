@@ -51,9 +51,9 @@ def exp_neg(y):
 
     Written out so that LLVM vectorises it (libm's exp is a call). The error
     of T_12 at z = y/16 is |z|^13/13! relative, times 16 after the four
-    squarings, which also add <= 16 ulps: measured <= 5e-15 relative for
-    y >= -4, 3e-9 at y = -16 (the Gaussian's cut-off, where W is 1e-7 of
-    its peak): <= 1e-15 of the peak on the whole cut-off range. Below
+    squarings, which also add <= 16 ulps: measured <= 2.9e-15 relative for
+    y >= -4, 6.5e-9 at y = -16 (the Gaussian's cut-off, where W is 1e-7 of
+    its peak): <= 2.3e-15 of the peak exp(0) = 1 on the whole range. Below
     y = -40 (pairs outside the cut-off, or the all-pairs sum) it returns 0,
     off by less than exp(-40) = 4e-18 (y is clamped first, so that the
     polynomial stays finite).
