@@ -25,7 +25,7 @@ import math
 import numpy as np
 
 from ._jit import jit
-from .rates import rates_into
+from .rates import WORK_ROWS, rates_into
 from .rates_scalar import scalar_rates_into
 
 OK, NOT_FINITE, DENSITY_NONPOSITIVE, H_NONPOSITIVE, ORDER_LOST = range(5)
@@ -65,7 +65,7 @@ def _make_advance(rates):
         Returns (status, steps_done, particle, pairs_evaluated).
         """
         n = x.shape[0]
-        work = np.empty((7, n))
+        work = np.empty((WORK_ROWS, n))
         pairs = 0
         for s in range(n_steps):
             if first and s == 0:
@@ -82,22 +82,24 @@ def _make_advance(rates):
                     h[i] = h_h[i] + half * dh[i]
                 kick = 0.5 * (dt_prev + dt)
             pairs += rates(work, x, rho, u, h, m, rho0, c, kind, cutoff, all_pairs,
-                                alpha_rho, alpha_u, beta_u, variable_h, drho, du, dh)
-            bad = False
+                           alpha_rho, alpha_u, beta_u, variable_h, drho, du, dh)
+            broken = 0
             for i in range(n):
                 rho_h[i] += kick * drho[i]
                 u_h[i] += kick * du[i]
                 h_h[i] += kick * dh[i]
                 x[i] += dt * u_h[i]
-                # one cheap test per particle; the detailed diagnosis only on failure
-                bad |= not (rho_h[i] > 0.0 and h_h[i] > 0.0 and abs(u_h[i]) < 1e300)
-                if i > 0:
-                    bad |= not (x[i] > x[i - 1])
+                # one cheap test per particle (NaN fails every comparison); the
+                # detailed diagnosis only on failure. Branch-free, so vectorised
+                ok = (rho_h[i] > 0.0) & (h_h[i] > 0.0) & (abs(u_h[i]) < 1e300)
+                broken += 0 if ok else 1
+            for i in range(n - 1):
+                broken += 0 if x[i + 1] > x[i] else 1
             dt_prev = dt
             for g in range(gauge_idx.shape[0]):
                 k = gauge_idx[g]
                 gauge_u[s, g] = u_h[k] + 0.5 * dt * du[k]
-            if bad:
+            if broken:
                 status, particle = check_state(x, rho_h, u_h, h_h)
                 return status, s + 1, particle, pairs
         return OK, n_steps, -1, pairs

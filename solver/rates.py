@@ -45,14 +45,15 @@ def continuity_ij(u_ij, dw_ij):
 
 
 @jit
-def density_diffusion_ij(alpha_rho, p_i, p_j, inv_c_ij, x_ij, dw_ij):
+def density_diffusion_ij(ap_ij, inv_c_ij, x_ij, dw_ij):
     """The paper's new term (eq. 22 with Phi_ij of eq. 24) per unit (m_j/rho_j):
     Drho_i/Dt += alpha_rho (p_i - p_j)/c_ij (m_j/rho_j) r_ij dw_ij,
-    r_ij = sign(x_ij); the caller passes inv_c_ij = 1/c_ij. In 1D
+    r_ij = sign(x_ij); the caller passes ap_ij = alpha_rho (p_i - p_j) and
+    inv_c_ij = 1/c_ij. In 1D
     r_ij dw_ij = -|dw_ij| <= 0, so the term is a diffusion of pressure: it
     lowers rho_i where p_i > p_j."""
     r_ij = 1.0 if x_ij >= 0.0 else -1.0
-    return alpha_rho * (p_i - p_j) * inv_c_ij * r_ij * dw_ij
+    return ap_ij * inv_c_ij * r_ij * dw_ij
 
 
 @jit
@@ -72,7 +73,7 @@ def viscosity_ij(alpha_u, beta_u, x_ij, u_ij, h_ij, rho_ij, c_ij, inv_den):
     multiplied by rho_ij^2 it has the units of the p_i + p_j sum of eq. 13."""
     ux = u_ij * x_ij
     mu = h_ij * ux * inv_den
-    pi_ij = rho_ij * (-alpha_u * c_ij * mu + beta_u * mu * mu)
+    pi_ij = rho_ij * mu * (beta_u * mu - alpha_u * c_ij)
     return pi_ij if ux < 0.0 else 0.0
 
 
@@ -100,7 +101,8 @@ def _make_sweep(pair_kernel):
         i + k. Returns the number of pairs."""
         # views of the i and j = i + k sides: every index is the loop counter,
         # which Numba knows is >= 0, so no wraparound select breaks the
-        # contiguous loads into gathers
+        # contiguous loads into gathers. More arrays (per-particle halves, say)
+        # cost more than they save: the pointers no longer fit in registers.
         a, b = slice(lo, hi), slice(lo + k, hi + k)
         x_i, x_j, h_i, h_j, u_i, u_j = x[a], x[b], h[a], h[b], u[a], u[b]
         rho_i, rho_j, p_i, p_j, vol_i, vol_j = rho[a], rho[b], p[a], p[b], vol[a], vol[b]
@@ -118,7 +120,7 @@ def _make_sweep(pair_kernel):
             pairs += 1 if inside else 0
             u_ij = u_i[i] - u_j[i]
             cont = continuity_ij(u_ij, dw_ij)
-            diff = density_diffusion_ij(alpha_rho, p_i[i], p_j[i], inv_c, x_ij, dw_ij)
+            diff = density_diffusion_ij(alpha_rho * (p_i[i] - p_j[i]), inv_c, x_ij, dw_ij)
             pi_ij = viscosity_ij(alpha_u, beta_u, x_ij, u_ij, h_ij, 0.5 * (rho_i[i] + rho_j[i]),
                                  c_ij, inv_den)
             f_ij = (p_i[i] + p_j[i] + pi_ij) * dw_ij
@@ -127,14 +129,17 @@ def _make_sweep(pair_kernel):
             drho_i[i] += vol_j[i] * (rho_i[i] * cont + diff)
             du_i[i] += vol_j[i] * f_ij
             tr[i] = vol_i[i] * (rho_j[i] * cont - diff)
-            tu[i] = -vol_i[i] * f_ij
+            tu[i] = vol_i[i] * f_ij
         for i in range(m):
             drho_j[i] += tr[i]
-            du_j[i] += tu[i]
+            du_j[i] -= tu[i]
         return pairs
 
     return sweep
 
+
+#: rows of the scratch array of rates_into
+WORK_ROWS = 7
 
 #: indexed by kernel id, like kernels.PAIR_KERNELS
 SWEEPS = tuple(_make_sweep(kernel) for kernel in PAIR_KERNELS)
@@ -153,15 +158,21 @@ def offset_ranges(x, h, cutoff, low, off, lo, hi):
     The condition reads a_j < b_i with a_j = x_j - cutoff h_j/2 and
     b_i = x_i + cutoff h_i/2. The suffix minimum low_j = min(a_j, a_j+1, ...)
     is non-decreasing, so the last j with a_j < b_i is the last j with
-    low_j < b_i; a pointer walks to it from the previous particle's. b is
+    low_j < b_i; a pointer walks to it from the previous particle's. Where a
+    increases everywhere (unless h jumps by about half a spacing between
+    neighbours), low = a. b is
     widened by 1e-9 relative: a range may then include an empty slot (it is
     masked), never miss a pair.
     """
     n = x.shape[0]
-    m = math.inf
-    for j in range(n - 1, -1, -1):
-        m = min(m, x[j] - 0.5 * cutoff * h[j])
-        low[j] = m
+    falls = 0
+    for j in range(n):
+        low[j] = x[j] - 0.5 * cutoff * h[j]
+    for j in range(n - 1):
+        falls += 0 if low[j + 1] > low[j] else 1
+    if falls:  # the sequential scan (1.2 us at N = 440) only where a falls somewhere
+        for j in range(n - 2, -1, -1):
+            low[j] = min(low[j], low[j + 1])
     k_max = 0
     j = 0
     for i in range(n):
@@ -203,7 +214,7 @@ def _sweep(kind, k, lo, hi, x, rho, u, h, p, vol, c, limit, alpha_rho, alpha_u, 
 def rates_into(work, x, rho, u, h, m, rho0, c, kind, cutoff, all_pairs,
                alpha_rho, alpha_u, beta_u, variable_h, drho, du, dh):
     """``compute_rates`` with its scratch space passed in: ``work`` is a
-    (7, N) array, so that the integrator allocates it once per chunk."""
+    (WORK_ROWS, N) array, so that the integrator allocates it once per chunk."""
     n = x.shape[0]
     p, vol, inv_rho, tr, tu = work[0], work[1], work[2], work[3], work[4]
     for i in range(n):
@@ -240,7 +251,7 @@ def compute_rates(x, rho, u, h, m, rho0, c, kind, cutoff, all_pairs,
     (K = N - 1, no mask). Otherwise the pair sum keeps |x_ij| < cutoff h_ij,
     the same pairs as the scalar loop: O(N K) per step.
     """
-    return rates_into(np.empty((7, x.shape[0])), x, rho, u, h, m, rho0, c, kind, cutoff,
+    return rates_into(np.empty((WORK_ROWS, x.shape[0])), x, rho, u, h, m, rho0, c, kind, cutoff,
                       all_pairs, alpha_rho, alpha_u, beta_u, variable_h, drho, du, dh)
 
 

@@ -57,7 +57,7 @@ def compute_rates_scalar(x, rho, u, h, m, rho0, c, kind, cutoff, all_pairs,
             drho_i += rho_i * v_j * cont
             drho[j] += rho[j] * v_i * cont
             if alpha_rho != 0.0:
-                diff = density_diffusion_ij(alpha_rho, p_i, p_j, 1.0 / c_ij, x_ij, dw_ij)
+                diff = density_diffusion_ij(alpha_rho * (p_i - p_j), 1.0 / c_ij, x_ij, dw_ij)
                 drho_i += v_j * diff
                 drho[j] -= v_i * diff
             pi_ij = viscosity_ij(alpha_u, beta_u, x_ij, u_ij, h_ij, 0.5 * (rho_i + rho[j]),
