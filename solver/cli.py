@@ -4,6 +4,7 @@
     sph1d run CASE_OR_TOML [--alpha-rho A] [--gap G] [--n-per-length N]
               [--t-end T] [--dt DT] [--gauges-csv PATH] [--profiles-csv PATH --at T]
     sph1d compare CASE_OR_TOML [--at T] [--cells N]
+    sph1d waves CASE_OR_TOML [--alpha-rho A] [--n-per-length N] [--t-end T]
     sph1d figures --out DIR [--cells N]
     sph1d study FILE.toml --out PATH.nc|PATH.zarr [--workers N | --scheduler ADDR] [--batch-size B]
     sph1d calibrate CASE --out PATH.nc [--gaps G,G,...] [--alphas A0:A1:STEP] [--tol 0.02]
@@ -71,6 +72,13 @@ def build_parser():
                       help="time of the profile measures (default 0.2, the paper's figures)")
     cmp_.add_argument("--cells", type=_int, default=4000, help="reference cells per unit length")
     cmp_.add_argument("--n-per-length", type=_int, help="SPH particles per unit length")
+    wv = sub.add_parser("waves", help="the lead shock's impedance match at each interface against the run")
+    wv.add_argument("case", help="preset name or path to a .toml case file")
+    wv.add_argument("--alpha-rho", type=_float, help="coefficient of the new density term")
+    wv.add_argument("--no-density-term", action="store_true", help="standard SPH (alpha_rho = 0)")
+    wv.add_argument("--n-per-length", type=_int, help="particles per unit length")
+    wv.add_argument("--t-end", type=_float, help="end time (default: long enough for the lead shock "
+                    "to reach the free surface)")
     st = sub.add_parser("study", help="run a parameter study (TOML study file) on dask; see README")
     st.add_argument("file", help="study file (.toml)")
     _cluster_args(st)
@@ -280,6 +288,31 @@ def _run(args):
     return 0
 
 
+def _waves(args):
+    from .readouts import format_readouts, measure
+    from .waves import crossings
+    config = load_case(args.case)
+    changes = {}
+    if args.alpha_rho is not None:
+        changes["alpha_rho"] = args.alpha_rho
+    if args.no_density_term:
+        changes["density_term"] = False
+    if args.n_per_length is not None:
+        changes["n_per_length"] = args.n_per_length
+        changes["dt"] = config.dt * config.n_per_length / args.n_per_length
+    config = dataclasses.replace(config, **changes)
+    if args.t_end is None:  # long enough for the lead shock to reach the free surface, and a little
+        end = crossings(config)[-1].t
+        changes = {"t_end": round(max(config.t_end, 1.15 * end), 4)}
+    else:
+        changes = {"t_end": args.t_end}
+    config = dataclasses.replace(config, **changes)
+    print(f"{config.name}: n_per_length = {config.n_per_length}, alpha_rho = {config.effective_alpha_rho:g}, "
+          f"t_end = {config.t_end:g}")
+    print(format_readouts(measure(simulate(config))))
+    return 0
+
+
 def main(argv=None):
     try:
         args = build_parser().parse_args(argv)
@@ -291,6 +324,8 @@ def main(argv=None):
             return _compare(args)
         if args.command == "figures":
             return _figures(args)
+        if args.command == "waves":
+            return _waves(args)
         if args.command == "study":
             return _study(args)
         if args.command == "calibrate":
