@@ -15,6 +15,7 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 import solver  # noqa: E402
 from app.state import Explorer  # noqa: E402
+from app.widgets import build_page  # noqa: E402
 
 hv.extension("bokeh", logo=False)
 pn.extension(notifications=True, throttled=True)
@@ -27,6 +28,5 @@ if not pn.state.cache.get("sph1d-warm"):
 explorer = Explorer()
 if pn.state.curdoc is not None and pn.state.curdoc.session_context is not None:
     explorer.apply_query(pn.state.session_args)
-
     explorer.attach()
-explorer.servable(title="sph1d explorer")
+build_page(explorer).servable(title="sph1d explorer")

@@ -10,7 +10,9 @@ import numpy as np
 import panel as pn
 from bokeh.models import ColumnDataSource, Legend, LinearColorMapper, Span
 
-from . import plots
+from solver.export import material_labels
+
+from . import plots, pu
 
 QUANTITIES = ("rho", "p", "u")
 _EMPTY_SEGMENTS = ("x0", "x1", "y0", "y1")
@@ -58,6 +60,8 @@ class LiveFigures:
         self._xt_points = plots.source_with(xt, "p")
         self._xt_paths = [r.data_source for r in xt.renderers if r.data_source is not self._xt_points]
         self.xt_pane = pn.pane.Bokeh(xt, css_classes=["sph1d-xt"])
+        self.pu_figure, self._pu_lines, self._pu_points = pu.pu_figure(self.particles)
+        self.pu_pane = pn.pane.Bokeh(self.pu_figure, css_classes=["sph1d-pu-pane"])
         self.compare_data = {}
         self.compare_figures, self._compare_curves = [], []
         for g in "ABC":
@@ -95,16 +99,21 @@ class LiveFigures:
         for k, g in enumerate(names):
             self.gauge_sources[g].stream({"t": t, g: u[:, k]})
 
-    def show(self, frame, labels, colors, counts):
-        self._write_profile(self.particles, frame, labels, colors)
+    def show_config(self, cfg, colors, ranges):
+        """The p-u plane's loci and match points for a new configuration."""
+        labels = list(material_labels(cfg, range(len(cfg.bodies))))
+        pu.show_config(self.pu_figure, self._pu_lines, self._pu_points, cfg, colors, labels, ranges)
+
+    def show(self, frame, labels, colors, counts, layers):
+        self._write_profile(self.particles, frame, labels, colors, layers)
         self.interfaces.data = plots.interface_segments(frame, counts)
         self.playhead.location = frame.t
 
-    def show_twin(self, frame, labels, colors, counts):
-        self._write_profile(self.twin_particles, frame, labels, colors)
+    def show_twin(self, frame, labels, colors, counts, layers):
+        self._write_profile(self.twin_particles, frame, labels, colors, layers)
         self.twin_interfaces.data = plots.interface_segments(frame, counts)
 
-    def _write_profile(self, source, frame, labels, colors):
+    def _write_profile(self, source, frame, labels, colors, layers):
         """A frame into a profile source. Within a run only the numbers change: the
         material and colour columns (strings, sent as JSON lists, not as binary
         arrays) go with the run's first frame and are then left as they are."""
@@ -113,7 +122,7 @@ class LiveFigures:
                 and len(source.data["x"]) == len(frame.x):
             source.data.update(x=frame.x, rho=frame.rho, p=frame.p, u=frame.u, h=frame.h)
         else:
-            source.data = plots.profile_columns(frame, labels, colors)
+            source.data = plots.profile_columns(frame, labels, colors, layers)
             self._profile_of[id(source)] = (labels, colors)  # held: their ids stay theirs
 
     # ----- reference, x-t, compare ----------------------------------------------
@@ -122,8 +131,15 @@ class LiveFigures:
         self.twin_pane.visible = self.twin_figure.visible = bool(visible)
 
     def set_reference_visible(self, visible):
+        """The reference curves and their legend entries: a legend shows only what is drawn."""
         for r in self.ref_renderers:
             r.visible = visible
+        for fig in [*self.figures.values(), self.gauge_figure, self.twin_figure]:
+            for legend in fig.select({"type": Legend}):
+                for item in legend.items:
+                    if any(r in self.ref_renderers for r in item.renderers):
+                        item.visible = visible
+                legend.visible = any(item.visible for item in legend.items)
 
     def set_reference_gauges(self, ref):
         self.ref_gauges.data = {"t": ref.t, **{"ref_" + g: ref.gauge(g) for g in ref.gauge_names}}

@@ -50,11 +50,13 @@ def axis_ranges(config):
             "t": (0.0, config.t_end)}
 
 
-def profile_columns(frame, labels, colors):
-    """The per-particle columns of a profile figure's data source."""
+def profile_columns(frame, labels, colors, layers):
+    """The per-particle columns of a profile figure's data source (also read by the
+    p-u plane: ``i`` and ``layer`` say which particle a point is, in which body)."""
     labels = np.asarray(labels)
     return {"x": frame.x, "rho": frame.rho, "p": frame.p, "u": frame.u, "h": frame.h,
-            "material": labels, "color": np.array([colors[m] for m in labels])}
+            "material": labels, "color": np.array([colors[m] for m in labels]),
+            "i": np.arange(frame.x.size), "layer": np.asarray(layers)}
 
 
 def interface_segments(frame, counts):
@@ -67,7 +69,8 @@ def interface_segments(frame, counts):
 
 def empty_columns():
     return {"x": np.zeros(0), "rho": np.zeros(0), "p": np.zeros(0), "u": np.zeros(0),
-            "h": np.zeros(0), "material": np.zeros(0, dtype=str), "color": np.zeros(0, dtype=str)}
+            "h": np.zeros(0), "material": np.zeros(0, dtype=str), "color": np.zeros(0, dtype=str),
+            "i": np.zeros(0, dtype=int), "layer": np.zeros(0, dtype=str)}
 
 
 def profile_element(quantity, ranges, height=230, width=640):
@@ -156,8 +159,14 @@ def source_with(fig, column):
 
 
 def share_source(fig, column, source):
-    """Point the renderer of ``fig`` that draws ``column`` at ``source``; returns the renderer."""
+    """Point the renderer of ``fig`` that draws ``column`` at ``source``; returns the renderer.
+
+    Renderers already on ``source`` are skipped: ``source`` may hold several curves'
+    columns (the reference gauges), and the first one pointed at it would match them
+    all (the reference at gauges B and C was never drawn)."""
     for r in fig.renderers:
+        if getattr(r, "data_source", None) is source:
+            continue
         if column in getattr(r, "data_source", {}).data:
             r.data_source = source
             r.view = CDSView()

@@ -15,6 +15,7 @@ import time
 import numpy as np
 
 from solver import SimulationError, is_compiled, simulate
+from solver.readouts import measure
 from solver.reference import reference
 
 log = logging.getLogger(__name__)
@@ -57,6 +58,7 @@ class RunRecord(Job):
         self.config = config
         self.frames = []
         self.result = None
+        self.readouts = None  # solver.readouts.Readouts of the finished run
         self.first_frame_at = None
 
     def _add(self, frame):
@@ -67,6 +69,8 @@ class RunRecord(Job):
 
     def execute(self, should_stop):
         self.result = simulate(self.config, on_frame=self._add, should_stop=should_stop)
+        if not self.result.cancelled:  # measured here, off the server's event loop
+            self.readouts = measure(self.result)
 
     @property
     def progress(self):

@@ -1,4 +1,4 @@
-"""Session state and logic of the explorer: a Viewer testable without a browser.
+"""Session state and logic of the explorer: a Parameterized testable without a browser.
 
 Data flow: a parameter change -> ``restart`` builds a Config and submits it to
 this session's Runner (a worker thread); the worker appends frames to the
@@ -25,8 +25,14 @@ from solver.export import gauges_csv, material_labels, profiles_csv
 from solver.kernels import KERNELS
 from solver.materials import MATERIALS
 
+from solver.materials import MATERIALS as _LIBRARY
+from solver.simulate import body_names
+
 from . import panel_writes, plots, query
+from .bodies import BODIES
+from .lessons import LESSONS
 from .live import LiveFigures
+from .readouts_view import readouts_html
 from .runner import BatchRecord, ReferenceRecord, Runner, RunRecord
 from .study_view import StudyView
 
@@ -37,9 +43,10 @@ TICK_MS = 40
 LOOP_SHARE_MS = 8  # per open session: 5 sessions or fewer tick every 40 ms, 10 every 80 ms
 _OPEN = weakref.WeakSet()  # the Explorers of this server process that are not closed
 REFERENCE_CELLS = 1500  # per unit length: ~4x finer than the SPH's L1 error at n = 400, ~0.2 s a case
-BODIES = ("projectile", "layer1", "layer2", "layer3")
-BODY_TITLES = {"projectile": "Projectile", "layer1": "Target layer 1", "layer2": "Target layer 2",
-               "layer3": "Target layer 3"}
+#: playback speeds of the slow / normal / fast buttons (time units per second)
+SPEEDS = {"slow": 0.05, "normal": 0.25, "fast": 1.0}
+#: URL keys that belong to the page, not to the Explorer (FastListTemplate's theme switch)
+PAGE_KEYS = ("theme",)
 REAL_CASES = ["al-glass-al", "al-carbon-al", "st-glass-st", "st-carbon-st"]
 CURRENT = "current settings"
 _MATERIAL_CHOICES = ["custom"] + list(MATERIALS)
@@ -59,8 +66,8 @@ def _material():
                           doc="library material in physical units, or custom rho0/Ca")
 
 
-class Explorer(pn.viewable.Viewer):
-    """The live explorer of one browser session."""
+class Explorer(param.Parameterized):
+    """The live explorer of one browser session (its page: app.widgets.build_page)."""
 
     preset = param.Selector(default="al-glass-al", objects=list(PRESETS), doc="the paper's cases")
     impact_speed = param.Number(10.0, bounds=(0.5, 30.0), step=0.5, doc="impact speed (km/s)")
@@ -78,15 +85,32 @@ class Explorer(pn.viewable.Viewer):
     material_layer3 = _material()
     rho0_layer3 = _rho0(1.0)
     ca_layer3 = _ca(3.7)
-    alpha_rho = param.Number(0.3, bounds=(0.0, 2.0), step=0.01, doc="coefficient of the new term")
+    alpha_rho = param.Number(0.3, bounds=(0.0, 2.0), step=0.01, doc=(
+        "Strength of the paper's pressure diffusion in the continuity equation (eq. 22): it smooths "
+        "pressure jumps between particles, which removes the spurious blips at interfaces."))
     density_term = param.Boolean(True, doc="the paper's new density term (eq. 22)")
-    gap = param.Number(0.0, bounds=(0.0, 0.5), step=0.01, doc="gap projectile-target")
+    gap = param.Number(0.0, bounds=(0.0, 0.5), step=0.01, doc=(
+        "Distance the projectile flies before it touches the target (units of L); the bodies "
+        "close it at their relative speed."))
     n_per_length = param.Integer(400, bounds=(50, 4000), step=50, doc="particles per unit length")
     t_end = param.Number(0.75, bounds=(0.01, 3.0), step=0.01, doc="end time")
-    kernel = param.Selector(default="gaussian", objects=list(KERNELS))
+    eta = param.Number(1.2, bounds=(0.5, 4.0), step=0.05, doc=(
+        "Smoothing length over particle spacing, h = eta dx: how many neighbours each particle "
+        "averages over; larger smooths shocks more."))
+    kernel = param.Selector(default="gaussian", objects=list(KERNELS), doc=(
+        "The smoothing function W(x, h) each particle spreads over its neighbours; the paper uses "
+        "the Gaussian (eq. 11)."))
     time_step = param.Selector(default="fixed", objects=["fixed", "cfl"])
     dt = param.Number(1e-4, bounds=(1e-6, 1e-3), doc="fixed time step")
-    omega = param.Number(0.25, bounds=(0.01, 1.0), step=0.01, doc="CFL safety factor (eq. 19)")
+    omega = param.Number(0.25, bounds=(0.01, 1.0), step=0.01, doc=(
+        "CFL safety factor (eq. 19): the time step as a fraction of the time a sound wave needs "
+        "to cross one smoothing length."))
+    spall_strength = param.Number(1.5, bounds=(0.01, 100.0), step=0.1, doc=(
+        "Tension (GPa) the material withstands before it breaks apart (spalls); compared with the "
+        "run's most negative pressure when the materials are physical."))
+    lesson = param.Integer(0, bounds=(0, len(LESSONS)), doc="the Lesson step shown (0: none)")
+    lesson_caption = param.String("")
+    readouts = param.String("", doc="the wave readouts of the finished run (HTML)")
 
     playing = param.Boolean(True)
     speed = param.Number(0.25, bounds=(0.01, 2.0), step=0.01, doc="playback: time units per second")
@@ -105,9 +129,9 @@ class Explorer(pn.viewable.Viewer):
 
     CONFIG_PARAMS = ("impact_speed", "reference_density",
                      *(f"{k}_{b}" for b in BODIES for k in ("material", "rho0", "ca")),
-                     "alpha_rho", "density_term", "gap", "n_per_length", "t_end", "kernel",
+                     "alpha_rho", "density_term", "gap", "n_per_length", "t_end", "eta", "kernel",
                      "time_step", "dt", "omega")
-    URL_PARAMS = ("preset",) + CONFIG_PARAMS + ("show_reference", "side_by_side")
+    URL_PARAMS = ("lesson", "preset") + CONFIG_PARAMS + ("show_reference", "side_by_side", "spall_strength")
 
     def __init__(self, **params):
         preset = params.get("preset", self.param.preset.default)
@@ -135,7 +159,7 @@ class Explorer(pn.viewable.Viewer):
         self._frame_index = -1
         self._sent_frames = 0
         self._notified = set()
-        self._layout = None
+        self._readouts = None
         self.shown_frame = None
         self._apply_preset(preset)
         self.param.update(**{k: v for k, v in params.items() if k != "preset"})
@@ -143,6 +167,7 @@ class Explorer(pn.viewable.Viewer):
         self._view_config(cfg)
         self.live = LiveFigures(cfg, self._ranges, self.show_reference, self.side_by_side,
                                 self.param.compare_cases.objects)
+        self.live.show_config(cfg, self._colors, self._ranges)
         self.study = StudyView(self)
         if self._doc is not None and self._doc.session_context is not None:
             pn.state.on_session_destroyed(self._on_session_destroyed)
@@ -152,7 +177,7 @@ class Explorer(pn.viewable.Viewer):
     def _apply_preset(self, name):
         cfg = solver.load_case(name)
         values = {"alpha_rho": cfg.alpha_rho, "gap": cfg.gap, "n_per_length": cfg.n_per_length,
-                  "t_end": cfg.t_end, "density_term": cfg.density_term, "kernel": cfg.kernel,
+                  "t_end": cfg.t_end, "density_term": cfg.density_term, "kernel": cfg.kernel, "eta": cfg.eta,
                   "time_step": cfg.time_step, "dt": cfg.dt, "omega": cfg.omega}
         for key, body in zip(BODIES, cfg.bodies):
             values.update({f"material_{key}": "custom", f"rho0_{key}": body.rho0, f"ca_{key}": body.ca})
@@ -188,7 +213,7 @@ class Explorer(pn.viewable.Viewer):
         return solver.Config(
             name=self.preset, projectile=bodies[0], layers=tuple(bodies[1:]),
             projectile_velocity=geo.projectile_velocity, target_velocity=geo.target_velocity,
-            gap=self.gap, n_per_length=self.n_per_length, alpha_rho=self.alpha_rho,
+            gap=self.gap, n_per_length=self.n_per_length, alpha_rho=self.alpha_rho, eta=self.eta,
             density_term=self.density_term, kernel=self.kernel, time_step=self.time_step,
             dt=self.dt, omega=self.omega, t_end=self.t_end, frame_dt=frame_dt)
 
@@ -205,8 +230,13 @@ class Explorer(pn.viewable.Viewer):
 
     # ----- URL ----------------------------------------------------------
     def apply_query(self, args):
-        """Apply URL query values; refused ones are reported and the defaults kept."""
+        """Apply URL query values; refused ones are reported and the defaults kept.
+        ``lesson=N`` first applies step N's settings; the URL's other values win."""
+        args = {k: v for k, v in args.items() if k not in PAGE_KEYS}
         updates, errors = query.parse(args, self, self.URL_PARAMS)
+        if updates.get("lesson"):
+            self.open_lesson(updates.pop("lesson"))
+        updates.pop("lesson", None)
         if "preset" in updates:
             self.preset = updates.pop("preset")
         if updates:
@@ -218,6 +248,27 @@ class Explorer(pn.viewable.Viewer):
     def _write_url(self):
         if self._doc is not None and pn.state.location is not None:
             pn.state.location.update_query(**query.encode(self, self.URL_PARAMS))
+
+    # ----- lessons ----------------------------------------------------------
+    def open_lesson(self, k):
+        """Step k of LESSONS (1-based): its settings, its caption; 0 closes the lesson."""
+        k = int(np.clip(k, 0, len(LESSONS)))
+        if k == 0:
+            self.param.update(lesson=0, lesson_caption="")
+            return
+        step = LESSONS[k - 1]
+        settings = dict(step["settings"])
+        with param.parameterized.batch_call_watchers(self):
+            if "preset" in settings:
+                self.preset = settings.pop("preset")
+            self.param.update(**settings, lesson=k, lesson_caption=f"**{step['title']}**\n\n{step['caption']}")
+        self._write_url()
+
+    def next_lesson(self, *_):
+        self.open_lesson(self.lesson % len(LESSONS) + 1)
+
+    def previous_lesson(self, *_):
+        self.open_lesson((self.lesson - 2) % len(LESSONS) + 1 if self.lesson else len(LESSONS))
 
     # ----- running --------------------------------------------------------
     def attach(self):
@@ -255,6 +306,8 @@ class Explorer(pn.viewable.Viewer):
         self._record = self.runner.submit(RunRecord(cfg))
         self._view_config(cfg)
         self.live.reset(self._ranges)
+        self.live.show_config(cfg, self._colors, self._ranges)
+        self.readouts = ""
         self.reference_text = ""
         self._twin = None
         if self.side_by_side:
@@ -278,7 +331,9 @@ class Explorer(pn.viewable.Viewer):
         self._colors = plots.material_colors(cfg)
         self.legend = plots.legend_html(self._colors)
         self._ranges = plots.axis_ranges(cfg)
-        self._labels = material_labels(cfg, np.repeat(np.arange(len(cfg.bodies)), cfg.body_counts()))
+        body = np.repeat(np.arange(len(cfg.bodies)), cfg.body_counts())
+        self._labels = material_labels(cfg, body)
+        self._layers = np.asarray(body_names(cfg))[body]
 
     def tick(self):
         """Periodic callback: stream what the worker produced since the last tick.
@@ -375,6 +430,7 @@ class Explorer(pn.viewable.Viewer):
         if rec.status == "done" and self._xt_shown is not rec:
             self._xt_shown = rec
             self.live.show_xt(rec, self._ranges)
+            self._show_readouts(rec)
         if rec.status == "done" and not self.playing and self._compare is None:
             self.run_compare()  # once the first run has played, not competing with it
         if rec.status == "failed" and rec.run_id not in self._notified:
@@ -420,10 +476,10 @@ class Explorer(pn.viewable.Viewer):
         self._frame_index = k
         f = frames[k]
         counts = rec.config.body_counts()
-        self.live.show(f, self._labels, self._colors, counts)
+        self.live.show(f, self._labels, self._colors, counts, self._layers)
         twin = self._twin
         if twin is not None and len(twin.frames) > k:
-            self.live.show_twin(twin.frames[k], self._labels, self._colors, counts)
+            self.live.show_twin(twin.frames[k], self._labels, self._colors, counts, self._layers)
         elif twin is not None and twin.status == "failed":
             self.live.twin_figure.title.text = f"twin run stopped: {twin.error[:80]}"
         ref = self._reference
@@ -435,6 +491,60 @@ class Explorer(pn.viewable.Viewer):
     def restart_playback(self, *_):
         self._set_time(0.0)
         self.playing = True
+
+    def step(self, frames):
+        """Pause and move the playhead exactly ``frames`` frames (of the run's frame_dt)."""
+        rec = self._record
+        self.playing = False
+        if rec is None or not rec.frames:
+            return
+        k = self._frame_index if self._frame_index >= 0 else 0
+        k = int(np.clip(k + frames, 0, len(rec.frames) - 1))
+        self._set_time(rec.frames[k].t)
+        self._show(rec, self.time)
+
+    def set_speed(self, name):
+        self.speed = SPEEDS[name]
+
+    def on_key(self, press):
+        """A keyboard shortcut from the page (app.keys): 'space', 'right', 'left'."""
+        key = press.split(":", 1)[0]
+        if key == "space":
+            if not self.playing and self._record is not None and self._record.frames \
+                    and self._frame_index >= len(self._record.frames) - 1 and self._record.finished:
+                self._set_time(0.0)  # at the end: play again from the start
+            self.playing = not self.playing
+        elif key == "right":
+            self.step(1)
+        elif key == "left":
+            self.step(-1)
+
+    # ----- readouts ------------------------------------------------------------
+    def gpa_per_unit(self, cfg):
+        """GPa per pressure unit (rho_ref u_impact^2) when every body is a library material
+        at the set impact speed (its rho0 and Ca match the library's), else None."""
+        names = [b.name for b in cfg.bodies]
+        if not all(n in _LIBRARY for n in names):
+            return None
+        ref = _LIBRARY[names[0]].density
+        for body in cfg.bodies:
+            rho0, ca = _LIBRARY[body.name].nondim(self.impact_speed, ref)
+            if abs(rho0 - body.rho0) > 1e-3 * rho0 or abs(ca - body.ca) > 1e-3 * ca:
+                return None
+        return ref * (self.impact_speed * 1e3) ** 2 / 1e9
+
+    def _show_readouts(self, rec):
+        if rec.readouts is None:
+            return
+        self._readouts = (rec, rec.readouts)
+        self.readouts = readouts_html(rec.readouts, self.gpa_per_unit(rec.config), self.spall_strength)
+
+    @param.depends("spall_strength", watch=True)
+    def _on_spall(self):
+        self._write_url()
+        held = self._readouts
+        if held is not None and held[0] is self._record:
+            self.readouts = readouts_html(held[1], self.gpa_per_unit(held[0].config), self.spall_strength)
 
     # ----- compare ----------------------------------------------------------
     def run_compare(self, *_):
@@ -511,12 +621,3 @@ class Explorer(pn.viewable.Viewer):
         # the document drops its callbacks itself; removing one here, while it
         # iterates them, fails with "Set changed size during iteration"
         self.close(remove_callback=False)
-
-    # ----- views ---------------------------------------------------------------
-    def __panel__(self):
-        if self._layout is None:
-            from .widgets import build_layout
-            self._layout = build_layout(self)
-        return self._layout
-
-

@@ -1,32 +1,81 @@
-"""The explorer's page: controls built from the Explorer's parameters, plots from app.plots."""
+"""The explorer's page: a FastListTemplate (header, sidebar of controls, responsive
+main area) built from an Explorer's parameters and figures (app.state never
+imports this module, nor this one app.state).
+
+Main area, top to bottom: the playback bar, the density, pressure and velocity
+profiles and the gauge histories (two per row from ~900 px, so all four fit a
+1280x720 projector; one column on a phone), the p-u plane and the side-by-side
+twin, then tabs (rendered when opened) for the readouts, the x-t diagram,
+Compare and Study.
+"""
 
 import panel as pn
 import param
+from panel.theme.fast import Fast
 
 from solver import DESCRIPTIONS
 from solver.materials import MATERIALS
 
-from .state import BODIES, BODY_TITLES
+from .bodies import BODIES, BODY_TITLES
+from .keys import SHORTCUTS, Keys
 
-SIDEBAR_WIDTH = 330
+SIDEBAR_WIDTH = 320
+FIGURE_HEIGHT = 245
+TIPS = {
+    "rho0": "Reference density of this body's material, where its pressure is zero (units of the "
+            "projectile's density).",
+    "ca": "Cauchy number Ca = rho0 u_impact^2 / K: the impact's kinetic energy over the material's "
+          "stiffness K. Large Ca: a soft material, strongly compressed.",
+    "material": "A material of the library in physical units: rho0 and Ca then follow from the impact "
+                "speed (paper eq. 6).",
+    "density_term": "Switch the paper's new term (eq. 22) on, or run standard SPH.",
+    "show_reference": "Overlay the Godunov reference: the same problem solved on a fine grid with the "
+                      "exact Riemann solver at every cell face.",
+    "side_by_side": "Run the other setting of the new term beside this one (the paper's Fig. 3 against "
+                    "Fig. 4).",
+    "n_per_length": "Particles per unit length: resolution; the run time grows with it.",
+    "t_end": "How long to simulate, in units of L / u_impact.",
+    "dt": "Fixed time step (paper: 1e-4); too large and the run goes unstable and says so.",
+    "time_step": "A fixed dt, or one from the CFL bound (eq. 19) with the omega below.",
+    "preset": "The paper's cases: its test case (Table 2), with a gap, and four real shields.",
+    "impact_speed": "Impact speed in km/s: sets rho0 and Ca of library materials (paper eq. 6).",
+    "reference_density": "The projectile's density (kg/m3): the unit of every density.",
+    "speed": "Playback speed: simulated time per second of wall time.",
+    "time": "The playhead: drag to see any computed frame.",
+}
+
+
+def _tip(explorer, pname):
+    return TIPS.get(pname) or TIPS.get(pname.split("_")[0]) or explorer.param[pname].doc
+
+
+def with_tip(widget, text):
+    """``widget`` with its one-sentence meaning on hover: its own ⓘ where the widget
+    has a ``description`` (Panel 1.9 gives none to sliders and checkboxes), else a
+    TooltipIcon beside it."""
+    if "description" in widget.param:
+        widget.description = text
+        return widget
+    return pn.Row(widget, pn.widgets.TooltipIcon(value=text, margin=(12, 2, 0, 0)), sizing_mode="stretch_width",
+                  margin=0)
 
 
 def _slider(explorer, pname, **kw):
     """A slider applied on release (throttled), as every control of the run is."""
     p = explorer.param[pname]
     cls = pn.widgets.IntSlider if isinstance(p, param.Integer) else pn.widgets.FloatSlider
-    return cls.from_param(p, throttled=True, sizing_mode="stretch_width", **kw)
+    return with_tip(cls.from_param(p, throttled=True, sizing_mode="stretch_width", **kw), _tip(explorer, pname))
 
 
 def _body_card(explorer, body):
     material = pn.widgets.Select.from_param(explorer.param[f"material_{body}"], name="material",
-                                            sizing_mode="stretch_width")
+                                            sizing_mode="stretch_width", description=TIPS["material"])
     rho0 = _slider(explorer, f"rho0_{body}", name="density rho0", format="0.000")
     ca = _slider(explorer, f"ca_{body}", name="Cauchy number Ca", format="0.000")
 
     def lock(event=None):  # a library material fixes rho0 and Ca
         custom = getattr(explorer, f"material_{body}") == "custom"
-        rho0.disabled = ca.disabled = not custom
+        rho0[0].disabled = ca[0].disabled = not custom
 
     explorer.param.watch(lock, f"material_{body}")
     lock()
@@ -50,32 +99,50 @@ def _materials_table(explorer):
                             styles={"font-size": "12px"})
 
 
+def _check(explorer, pname, name):
+    return with_tip(pn.widgets.Checkbox.from_param(explorer.param[pname], name=name), _tip(explorer, pname))
+
+
+def lesson_card(explorer):
+    """The Lesson panel: a teacher clicks "next"; each step sets the controls and the URL."""
+    back = pn.widgets.Button(name="◀ back", width=80, description="the previous lesson step")
+    forward = pn.widgets.Button(name="next ▶", button_type="primary", width=90,
+                                description="the next lesson step: sets the controls and the URL")
+    back.on_click(explorer.previous_lesson)
+    forward.on_click(explorer.next_lesson)
+    hint = pn.pane.Markdown("Four steps through the physics, each with a caption above the plots "
+                            "and its own URL: click *next*.", styles={"font-size": "12px"})
+    return pn.Card(pn.Row(back, forward), hint, title="Lesson", sizing_mode="stretch_width", margin=(4, 0))
+
+
 def controls(explorer):
     preset = pn.widgets.Select.from_param(explorer.param.preset, name="case (paper presets)",
-                                          sizing_mode="stretch_width")
+                                          sizing_mode="stretch_width", description=TIPS["preset"])
     describe = pn.pane.Markdown(pn.bind(lambda p: DESCRIPTIONS[p], explorer.param.preset),
                                 styles={"font-size": "12px"}, margin=(0, 10))
     method = pn.Column(
-        pn.widgets.Checkbox.from_param(explorer.param.density_term, name="new density term (eq. 22)"),
-        pn.widgets.Checkbox.from_param(explorer.param.show_reference,
-                                       name="show the Godunov reference (exact Riemann faces)"),
-        pn.widgets.Checkbox.from_param(explorer.param.side_by_side,
-                                       name="side by side: the other setting of the new term"),
+        _check(explorer, "density_term", "new density term (eq. 22)"),
+        _check(explorer, "show_reference", "show the Godunov reference (exact Riemann faces)"),
+        _check(explorer, "side_by_side", "side by side: the other setting of the new term"),
         _slider(explorer, "alpha_rho", name="alpha_rho", format="0.00"),
         _slider(explorer, "gap", name="gap", format="0.00"),
         sizing_mode="stretch_width")
     physical = pn.Card(
         _slider(explorer, "impact_speed", name="impact speed (km/s)"),
         _slider(explorer, "reference_density", name="projectile density (kg/m3)"),
+        _slider(explorer, "spall_strength", name="spall strength (GPa)", format="0.0"),
         _materials_table(explorer),
         title="Materials in physical units", collapsed=True, sizing_mode="stretch_width")
     advanced = pn.Card(
         _slider(explorer, "n_per_length", name="particles per unit length"),
         _slider(explorer, "t_end", name="end time", format="0.00"),
-        pn.widgets.Select.from_param(explorer.param.kernel, sizing_mode="stretch_width"),
-        pn.widgets.RadioButtonGroup.from_param(explorer.param.time_step, sizing_mode="stretch_width"),
+        _slider(explorer, "eta", name="smoothing eta = h/dx", format="0.00"),
+        pn.widgets.Select.from_param(explorer.param.kernel, sizing_mode="stretch_width",
+                                     description=_tip(explorer, "kernel")),
+        pn.widgets.RadioButtonGroup.from_param(explorer.param.time_step, sizing_mode="stretch_width",
+                                               description=TIPS["time_step"]),
         pn.widgets.FloatInput.from_param(explorer.param.dt, name="dt (fixed)", step=1e-5,
-                                         format="0.000000", sizing_mode="stretch_width"),
+                                         format="0.000000", sizing_mode="stretch_width", description=TIPS["dt"]),
         _slider(explorer, "omega", name="CFL omega", format="0.00"),
         title="Advanced", collapsed=True, sizing_mode="stretch_width")
     gauges = pn.widgets.FileDownload(callback=explorer.gauges_csv, filename="gauges.csv",
@@ -85,56 +152,118 @@ def controls(explorer):
                                        label="profiles at the playhead (CSV)", button_type="light",
                                        sizing_mode="stretch_width")
     return pn.Column(
-        "## sph1d explorer", preset, describe, method,
+        lesson_card(explorer), preset, describe, method,
         *[_body_card(explorer, b) for b in BODIES], physical, advanced,
         pn.pane.Markdown("**Export** (PNG: toolbar of each plot)", margin=(8, 10, 0, 10)),
-        gauges, profiles, width=SIDEBAR_WIDTH, css_classes=["sph1d-controls"])
+        gauges, profiles, sizing_mode="stretch_width", css_classes=["sph1d-controls"])
 
 
-def playback(explorer):
+HELP = "### Keyboard shortcuts\n\n" + "\n".join(f"- **{k}**: {v}" for k, v in SHORTCUTS) + (
+    "\n\nEvery control shows what it means when you hover its ⓘ.")
+
+
+def playback(explorer, template):
     play = pn.widgets.Toggle.from_param(explorer.param.playing, name="▶ play / ❚❚ pause", width=130)
-    again = pn.widgets.Button(name="⟲ restart", width=90)
+    back = pn.widgets.Button(name="◀", width=42, description="one frame back (←)", css_classes=["sph1d-back"])
+    fwd = pn.widgets.Button(name="▶", width=42, description="one frame forward (→)", css_classes=["sph1d-fwd"])
+    back.on_click(lambda *_: explorer.step(-1))
+    fwd.on_click(lambda *_: explorer.step(1))
+    again = pn.widgets.Button(name="⟲ restart", width=90, description="play from t = 0")
     again.on_click(explorer.restart_playback)
-    speed = pn.widgets.FloatSlider.from_param(explorer.param.speed, name="speed (t per s)", width=180)
+    speeds = pn.widgets.RadioButtonGroup(options=["slow", "normal", "fast"], value="normal", width=190,
+                                         description="playback speed: 0.05, 0.25 or 1 time unit per second")
+    speeds.param.watch(lambda e: explorer.set_speed(e.new), "value")
     scrub = pn.widgets.FloatSlider.from_param(explorer.param.time, name="time", throttled=True,
-                                              format="0.0000", width=420)
-    progress = pn.indicators.Progress.from_param(explorer.param.progress, width=200, max=100,
+                                              format="0.0000", width=260)
+    progress = pn.indicators.Progress.from_param(explorer.param.progress, width=120, max=100,
                                                  bar_color="primary")
-    status = pn.pane.Str(explorer.param.status, styles={"font-size": "12px"}, width=520,
-                         css_classes=["sph1d-status"])
+    status = pn.pane.Str(explorer.param.status, styles={"font-size": "12px"}, sizing_mode="stretch_width",
+                         css_classes=["sph1d-status"], margin=(0, 10))
     shown = pn.pane.Str(explorer.param.shown_time, styles={"font-size": "14px", "font-weight": "bold"},
-                        width=110, css_classes=["sph1d-time"])
-    return pn.Row(play, again, speed, scrub, shown, progress, status)
+                        width=100, css_classes=["sph1d-time"])
+    helper = pn.widgets.Button(name="?", width=36, description="keyboard shortcuts")
+    helper.on_click(lambda *_: template.open_modal())
+    keys = Keys(width=0, height=0, margin=0)
+    keys.param.watch(lambda e: (template.open_modal() if e.new.startswith("help") else explorer.on_key(e.new)),
+                     "press")
+    tips = pn.widgets.TooltipIcon(value="Play or pause (space), step one frame (← →), restart, choose the "
+                                        "speed; drag the time slider to see any computed frame.")
+    bar = pn.FlexBox(play, back, fwd, again, speeds, scrub, shown, progress, helper, tips, keys,
+                     flex_wrap="wrap", align_items="center", sizing_mode="stretch_width")
+    return pn.Column(bar, status, sizing_mode="stretch_width")
 
 
-def build_layout(explorer):
-    """Page: playback bar on top, then controls | profiles | gauges and compare.
+def _cell(obj, basis=430):
+    """A main-area figure: grows with the page, two per row from ~2 x basis px, one below."""
+    return pn.pane.Bokeh(obj, sizing_mode="stretch_width", min_width=280, margin=(0, 4),
+                         stylesheets=[f":host {{ flex: 1 1 {basis}px; width: auto !important; }}"])
 
-    The profile grid (a Bokeh GridPlot) sits directly in the top Row: nested
-    in a Column inside a Row, its figures never finish their layout with
-    Panel 1.9 / Bokeh 3.9, the browser never reports the document ready and
-    Panel then drops every update (found by bisection; see NOTES).
-    """
+
+def _responsive(fig, height=FIGURE_HEIGHT):
+    fig.sizing_mode = "stretch_width"
+    fig.height = height
+    return fig
+
+
+#: the page asks nothing of another host: a classroom may be offline, and a visitor's
+#: address is nobody else's business. The Fast design links Google's Open Sans on
+#: every page (Panel 1.9 and 1.10); the system's own sans-serif font is used instead.
+Fast._resources = {k: v for k, v in Fast._resources.items() if k != "font"}
+SYSTEM_FONT = "system-ui, -apple-system, 'Segoe UI', Roboto, 'Helvetica Neue', Arial, sans-serif"
+
+#: below 760 px (phones) the sidebar goes above the main area: one column
+PHONE_CSS = """
+@media (max-width: 760px) {
+  #content { flex-direction: column; }
+  #sidebar { min-width: 100%; max-width: 100%; box-sizing: border-box; }
+  #main { width: 100%; min-width: 0; box-sizing: border-box; }
+  #header .title { font-size: 17px; white-space: nowrap; overflow: hidden; text-overflow: ellipsis;
+                   min-width: 0; flex: 1 1 auto; }
+}
+"""
+
+
+def build_page(explorer):
+    """The page of one session's Explorer."""
     live = explorer.live
     figs = live.figures
-    profiles = pn.Column(*(pn.pane.Bokeh(figs[q], margin=(0, 5)) for q in ("rho", "p", "u")),
-                         css_classes=["sph1d-profiles"])
-    gauge_pane = pn.pane.Bokeh(live.gauge_figure, css_classes=["sph1d-gauges"])
-    pick = pn.widgets.CheckBoxGroup.from_param(explorer.param.compare_cases, inline=True, width=620)
+    template = pn.template.FastListTemplate(
+        title="sph1d · shock waves in layered materials", sidebar_width=SIDEBAR_WIDTH, theme_toggle=True,
+        header_background="#1f3a5f", accent_base_color="#1f77b4", main_layout=None,
+        modal=[pn.pane.Markdown(HELP)], raw_css=[PHONE_CSS], font=SYSTEM_FONT, font_url="")
+    grid = pn.FlexBox(*(_cell(_responsive(figs[q])) for q in ("rho", "p", "u")),
+                      _cell(_responsive(live.gauge_figure)), flex_wrap="wrap",
+                      sizing_mode="stretch_width", css_classes=["sph1d-profiles"])
+    extra = pn.FlexBox(_cell(_responsive(live.pu_figure, 360)), live.twin_pane, flex_wrap="wrap",
+                       sizing_mode="stretch_width")
+    live.twin_pane.sizing_mode = "stretch_width"
+    live.twin_pane.stylesheets = [":host { flex: 1 1 430px; width: auto !important; }"]
+    _responsive(live.twin_figure, 360)
+
+    pick = pn.widgets.CheckBoxGroup.from_param(explorer.param.compare_cases, inline=True,
+                                               sizing_mode="stretch_width")
     go = pn.widgets.Button(name="compare", button_type="primary", width=120)
     go.on_click(explorer.run_compare)
     compare_block = pn.Column(
-        pn.pane.Markdown("### Compare configurations\nGauge histories of several configurations, "
-                         "computed in the background (the paper's Figs. 6-8 by default).", width=640),
-        pick, pn.Row(go, pn.pane.Str(explorer.param.compare_status, width=500)),
-        *live.compare_panes)
+        pn.pane.Markdown("Gauge histories of several configurations, computed in the background "
+                         "(the paper's Figs. 6-8 by default)."),
+        pick, pn.Row(go, pn.pane.Str(explorer.param.compare_status)),
+        *(_cell(_responsive(f)) for f in live.compare_figures), sizing_mode="stretch_width")
+    readouts = pn.pane.HTML(explorer.param.readouts, sizing_mode="stretch_width",
+                            css_classes=["sph1d-readouts-pane"])
+    tabs = pn.Tabs(("Wave readouts", readouts), ("x-t diagram", _cell(_responsive(live.xt_pane.object, 340))),
+                   ("Compare", compare_block), ("Study", explorer.study.panel()), dynamic=True,
+                   sizing_mode="stretch_width", css_classes=["sph1d-tabs"])
+    explorer.study.tabs = tabs  # a clicked map cell switches back to the first tab
     legend = pn.Row(pn.pane.HTML(explorer.param.legend, margin=(0, 10)),
-                    pn.pane.Str(explorer.param.reference_text, css_classes=["sph1d-reference"]))
-    alert = pn.pane.Alert(explorer.param.message, alert_type="warning", width=1300,
+                    pn.pane.Str(explorer.param.reference_text, css_classes=["sph1d-reference"]),
+                    sizing_mode="stretch_width")
+    alert = pn.pane.Alert(explorer.param.message, alert_type="warning", sizing_mode="stretch_width",
                           visible=pn.bind(bool, explorer.param.message), css_classes=["sph1d-message"])
-    main = pn.Column(playback(explorer), alert, legend,
-                     pn.Row(controls(explorer), profiles, pn.Column(live.twin_pane, gauge_pane, live.xt_pane,
-                                                                    compare_block)))
-    tabs = pn.Tabs(("Explorer", main), ("Study", explorer.study.panel()), css_classes=["sph1d-tabs"])
-    explorer.study.tabs = tabs  # a clicked map cell switches back to the explorer
-    return tabs
+    lesson = pn.pane.Markdown(explorer.param.lesson_caption, sizing_mode="stretch_width",
+                              visible=pn.bind(bool, explorer.param.lesson_caption),
+                              css_classes=["sph1d-lesson-main"], styles={"font-size": "13px"})
+    template.sidebar.append(controls(explorer))
+    template.main.append(pn.Column(playback(explorer, template), alert, lesson, legend, grid, extra, tabs,
+                                   sizing_mode="stretch_width"))
+    return template

@@ -1,0 +1,39 @@
+"""The Lesson panel's steps: each sets the controls (and so the URL) and says what to look at.
+
+``?lesson=N`` opens step N directly; the step's settings then follow in the
+URL like any other. Every setting is an Explorer parameter, so a step is
+data, checked against the parameters' bounds by a test.
+"""
+
+LESSONS = (
+    {
+        "title": "1. A symmetric impact and its plateau p*",
+        "settings": {"preset": "test-case", "t_end": 0.15, "density_term": True, "side_by_side": False},
+        "caption": "A projectile hits a target of the same material at relative speed 1. Two shocks run "
+                   "out from the contact, and between them the material is at rest (u* = 0) at the "
+                   "plateau p* = 0.640. On the p-u plane the projectile's locus and the target's cross at "
+                   "point 1, where the particles between the shocks gather.",
+    },
+    {
+        "title": "2. A soft middle layer: reflection and transmission",
+        "settings": {"preset": "al-glass-al", "t_end": 0.45, "density_term": True, "side_by_side": False},
+        "caption": "The shock reaches the glass-epoxy layer, whose impedance Z = rho0 c is lower. Less "
+                   "pressure is transmitted (point 2 below point 1) and a rarefaction runs back into the "
+                   "aluminium: its locus is the dashed line from point 1 down to point 2. The readouts "
+                   "table below gives both states; note how far SPH's glass plateau sits above the exact one.",
+    },
+    {
+        "title": "3. A gap closing",
+        "settings": {"preset": "test-case-gap", "t_end": 0.3, "density_term": True, "side_by_side": False},
+        "caption": "The projectile first crosses a gap of 0.1: nothing happens until the bodies touch at "
+                   "t = 0.1 (the gauges stay flat), then the same shocks start as in step 1. With "
+                   "alpha_rho = 0.8 the particles keep their order through the contact.",
+    },
+    {
+        "title": "4. Standard SPH's blip against the new term",
+        "settings": {"preset": "test-case", "t_end": 0.2, "density_term": False, "side_by_side": True},
+        "caption": "Left: standard SPH (no density term), the paper's Fig. 3: the pressure overshoots p* by "
+                   "about 10% at the impact point and blips at the interface. Beside it the same run with "
+                   "the new term (alpha_rho = 0.3, Fig. 4): both are gone.",
+    },
+)

@@ -1,0 +1,95 @@
+"""The pressure-particle velocity (p-u) plane of a configuration, built with Bokeh directly.
+
+What the textbook construction shows (Forbes, Shock Wave Compression of
+Condensed Matter, ch. 3): every state a body can reach from a state by one
+wave lies on its Hugoniot locus (solver.waves.locus). Solid lines: each
+body's locus through its initial state, for the wave the impact sends into
+it (right-running into the target layers, left-running into the
+projectile). Dashed: the locus of the reflected wave through the state
+behind the lead shock, at each interface it reaches. Where a dashed line
+meets the next body's solid one is the impedance match: the transmitted and
+reflected state (solver.waves.crossings), numbered in order. The SPH
+particles' (u, p) at the playhead move over them, one colour per material:
+a plateau is a cluster on a match point, a shock a line of points between
+two states.
+
+Built once per page without HoloViews (a few ms); a new configuration
+rewrites the line and point sources, a frame moves nothing here but the
+particles, whose source is the profiles' own.
+"""
+
+import numpy as np
+from bokeh.models import ColumnDataSource, HoverTool, LabelSet
+from bokeh.plotting import figure
+
+from solver.waves import crossings, locus
+
+N_POINTS = 120
+
+
+def _pressures(ranges):
+    lo, hi = ranges["p"]
+    return np.linspace(lo, hi, N_POINTS)
+
+
+def loci_columns(config, colors, labels, ranges):
+    """Multi-line columns: per body its locus through its initial state (solid), per
+    interface the reflected wave's locus through the incident state (dashed)."""
+    p = _pressures(ranges)
+    xs, ys, color, dash, name = [], [], [], [], []
+    for k, body in enumerate(config.bodies):
+        u0 = config.projectile_velocity if k == 0 else config.target_velocity
+        u = locus(body.rho0, u0, body.rho0, body.c, -1 if k == 0 else 1, p)
+        keep = np.isfinite(u)
+        xs.append(u[keep])
+        ys.append(p[keep])
+        color.append(colors[labels[k]])
+        dash.append("solid")
+        name.append(f"{'projectile' if k == 0 else f'layer {k}'} ({labels[k]}) from rest")
+    for c in crossings(config)[1:-1]:
+        body = config.bodies[c.behind]
+        u = locus(c.incident_rho, c.incident_u, body.rho0, body.c, -1, p)
+        keep = np.isfinite(u)
+        xs.append(u[keep])
+        ys.append(p[keep])
+        color.append(colors[labels[c.behind]])
+        dash.append("dashed")
+        name.append(f"layer {c.behind}: reflected wave at {c.name}")
+    return {"xs": xs, "ys": ys, "color": color, "dash": dash, "name": name}
+
+
+def match_columns(config):
+    """The impedance-match states in order: 1 the impact, 2 interface 1|2, ..., last the free surface."""
+    cross = crossings(config)
+    return {"u": np.array([c.u for c in cross]), "p": np.array([c.p for c in cross]),
+            "label": [str(k) for k in range(1, len(cross) + 1)],
+            "name": [c.name for c in cross], "reflected": [c.reflected for c in cross]}
+
+
+def pu_figure(particles, height=320, width=460):
+    """The p-u figure; ``particles`` is the profiles' data source (u, p, material, layer, i)."""
+    fig = figure(height=height, width=width, title="p-u plane: Hugoniot loci and impedance matches",
+                 x_axis_label="particle velocity u", y_axis_label="pressure p", tools="pan,wheel_zoom,reset,save",
+                 output_backend="canvas", css_classes=["sph1d-pu"])
+    lines = ColumnDataSource({"xs": [], "ys": [], "color": [], "dash": [], "name": []})
+    fig.multi_line("xs", "ys", source=lines, line_color="color", line_dash="dash", line_width=1.6,
+                   alpha=0.85)
+    cloud = fig.scatter("u", "p", source=particles, color="color", size=4, alpha=0.8, line_color=None)
+    points = ColumnDataSource({"u": [], "p": [], "label": [], "name": [], "reflected": []})
+    match = fig.scatter("u", "p", source=points, size=11, fill_color="white", line_color="black",
+                        line_width=2, marker="circle")
+    fig.add_layout(LabelSet(x="u", y="p", text="label", source=points, x_offset=7, y_offset=4,
+                            text_font_size="12px", text_font_style="bold"))
+    fig.add_tools(HoverTool(renderers=[cloud], tooltips=[("particle", "@i"), ("layer", "@layer"),
+                                                         ("u", "@u{0.0000}"), ("p", "@p{0.0000}")]))
+    fig.add_tools(HoverTool(renderers=[match], tooltips=[("", "@label: @name"), ("u*", "@u{0.0000}"),
+                                                         ("p*", "@p{0.0000}"), ("reflected", "@reflected")]))
+    return fig, lines, points
+
+
+def show_config(fig, lines, points, config, colors, labels, ranges):
+    """Write one configuration's loci and match points, and the axes that hold them."""
+    lines.data = loci_columns(config, colors, labels, ranges)
+    points.data = match_columns(config)
+    fig.y_range.start, fig.y_range.end = ranges["p"]
+    fig.x_range.start, fig.x_range.end = ranges["u"]

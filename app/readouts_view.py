@@ -1,0 +1,68 @@
+"""The wave readouts of a finished run as HTML tables (pure: Readouts in, text out).
+
+Pressures in the solver's units (rho_ref u_impact^2) and, when the bodies are
+library materials at the set impact speed, also in GPa; with those, the most
+negative pressure is compared with the spall strength the user sets.
+"""
+
+import html
+import math
+
+_STYLE = ("<style>.sph1d-readouts{overflow-x:auto;max-width:100%}"
+          ".sph1d-readouts table{border-collapse:collapse;font-size:12px;margin:4px 0 10px}"
+          ".sph1d-readouts td,.sph1d-readouts th{padding:2px 7px;border-bottom:1px solid #8884;"
+          "text-align:right}.sph1d-readouts td:first-child,.sph1d-readouts th:first-child{text-align:left}"
+          ".sph1d-spall{color:#c62828;font-weight:bold}</style>")
+
+
+def _num(v, spec="{:.4f}"):
+    return "–" if v is None or (isinstance(v, float) and math.isnan(v)) else spec.format(v)
+
+
+def _gpa(p, scale):
+    return "" if scale is None or p is None else f" ({p * scale:.1f} GPa)"
+
+
+def _table(head, rows):
+    out = ["<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in head) + "</tr>"]
+    out += ["<tr>" + "".join(f"<td>{c}</td>" for c in row) + "</tr>" for row in rows]
+    return "".join(out) + "</table>"
+
+
+def readouts_html(r, gpa_per_unit=None, spall_gpa=None):
+    """HTML of solver.readouts.Readouts ``r``. ``gpa_per_unit``: GPa per pressure
+    unit when the materials are physical, else None (no spall verdict then)."""
+    rows = []
+    for cr in r.crossings:
+        c, tr, rf = cr.crossing, cr.transmitted, cr.reflected
+        free = c.ahead < 0
+        rows.append([
+            html.escape(c.name), f"{c.t:.3f}", c.reflected,
+            _num(c.p) + _gpa(c.p, gpa_per_unit), _num(c.acoustic_p),
+            "–" if free else _num(tr.p if tr else None),
+            _num(c.reflected_jump, "{:+.4f}"), _num(c.acoustic_jump, "{:+.4f}"),
+            "–" if free else _num((rf.p - c.incident_p) if rf else None, "{:+.4f}"),
+            _num(c.u, "{:+.4f}"), _num((rf if free else tr).u if (rf if free else tr) else None, "{:+.4f}"),
+        ])
+    waves = _table(["crossing", "t", "reflected", "p* exact", "acoustic", "SPH",
+                    "reflected Δp exact", "acoustic", "SPH", "u* exact", "u SPH"], rows)
+    arrivals = _table(["gauge", "arrival predicted", "arrival SPH"],
+                      [[g, _num(pred, "{:.3f}"), _num(meas, "{:.3f}")] for g, (pred, meas) in r.arrivals.items()])
+    peaks = _table(["body", "peak p"], [[html.escape(k), _num(v) + _gpa(v, gpa_per_unit)]
+                                        for k, v in r.peak_p.items()])
+    t = r.tension
+    tension = (f"Most negative pressure (tension): {t.p:.4f}{_gpa(t.p, gpa_per_unit)} at t = {t.t:.3f}, "
+               f"x = {t.x:.3f}, in the {html.escape(t.body)}.")
+    if gpa_per_unit is not None and spall_gpa is not None:
+        if -t.p * gpa_per_unit > spall_gpa:
+            tension += (f' <span class="sph1d-spall">Spall: the tension exceeds the spall strength '
+                        f'{spall_gpa:g} GPa.</span>')
+        else:
+            tension += f" Below the spall strength {spall_gpa:g} GPa: no spall."
+    else:
+        tension += " (Spall needs physical materials: choose library materials.)"
+    impulse = f"Impulse taken up by the last layer by the end: {r.impulse:.4f} (momentum per unit area)."
+    return (f'<div class="sph1d-readouts">{_STYLE}<b>The lead shock at each boundary</b> '
+            f"(exact impedance match, linear acoustics, and what the SPH run shows once the wave has passed)"
+            f"{waves}<b>Arrival of the lead shock at the gauges</b>{arrivals}{peaks}<p>{tension}</p>"
+            f"<p>{impulse}</p></div>")
