@@ -258,10 +258,9 @@ class Explorer(param.Parameterized):
             return
         step = LESSONS[k - 1]
         settings = dict(step["settings"])
-        with param.parameterized.batch_call_watchers(self):
-            if "preset" in settings:
-                self.preset = settings.pop("preset")
-            self.param.update(**settings, lesson=k, lesson_caption=f"**{step['title']}**\n\n{step['caption']}")
+        if "preset" in settings:  # first: a preset sets every control, the step then changes some
+            self.preset = settings.pop("preset")
+        self.param.update(**settings, lesson=k, lesson_caption=f"**{step['title']}**\n\n{step['caption']}")
         self._write_url()
 
     def next_lesson(self, *_):

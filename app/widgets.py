@@ -5,8 +5,9 @@ imports this module, nor this one app.state).
 Main area, top to bottom: the playback bar, the density, pressure and velocity
 profiles and the gauge histories (two per row from ~900 px, so all four fit a
 1280x720 projector; one column on a phone), the p-u plane and the side-by-side
-twin, then tabs (rendered when opened) for the readouts, the x-t diagram,
-Compare and Study.
+twin, then tabs for the readouts, the x-t diagram, Compare and Study (all
+rendered with the page: a tab rendered later, when first opened, linked
+Panel's loading.css from the CDN, whatever the resources setting).
 """
 
 import panel as pn
@@ -252,7 +253,7 @@ def build_page(explorer):
     readouts = pn.pane.HTML(explorer.param.readouts, sizing_mode="stretch_width",
                             css_classes=["sph1d-readouts-pane"])
     tabs = pn.Tabs(("Wave readouts", readouts), ("x-t diagram", _cell(_responsive(live.xt_pane.object, 340))),
-                   ("Compare", compare_block), ("Study", explorer.study.panel()), dynamic=True,
+                   ("Compare", compare_block), ("Study", explorer.study.panel()),
                    sizing_mode="stretch_width", css_classes=["sph1d-tabs"])
     explorer.study.tabs = tabs  # a clicked map cell switches back to the first tab
     legend = pn.Row(pn.pane.HTML(explorer.param.legend, margin=(0, 10)),

@@ -22,8 +22,8 @@ def test_page_loads_runs_and_fills_the_gauge_plot(page, server, tmp_path):
     assert len(d["x"]) == 440
     assert set(d["material"]) == {"aluminium", "glass_epoxy"}
     wait_for(page, lambda: at_end(page, "t = 0.7500"), timeout=20)
-    assert page.errors == [], page.errors
     assert page.blocked == [], page.blocked
+    assert page.errors == [], page.errors
     # `make screenshot` sets SPH1D_SCREENSHOT=docs/screenshot.png (the README's picture)
     shot = Path(os.environ.get("SPH1D_SCREENSHOT") or tmp_path / "screenshot.png")
     page.screenshot(path=str(shot))
@@ -89,5 +89,5 @@ def test_study_tab_fills_the_map_and_a_click_loads_the_cell(page, server):
     wait_for(page, lambda: page.evaluate(SLIDERS, "density rho0") == pytest.approx([1.0, 1.0, 0.68, 1.0]),
              timeout=10)
     assert page.evaluate(SLIDERS, "Cauchy number Ca") == pytest.approx([3.7, 3.7, 5.2, 3.7])
-    assert page.errors == [], page.errors
     assert page.blocked == [], page.blocked
+    assert page.errors == [], page.errors

@@ -1,0 +1,96 @@
+"""The page at a projector's, a desktop's and a phone's size, the keyboard, the lessons."""
+
+import os
+import re
+from pathlib import Path
+
+import pytest
+from pagejs import SLIDER, at_end, open_page, profile, wait_for
+
+pytestmark = pytest.mark.browser
+
+FIGURES = """() => { const out = {}; for (const root of Object.values(Bokeh.index)) {
+  for (const v of root.owner.query((v) => v.model.type == 'Figure' && v.model.title != null)) {
+    const r = v.el.getBoundingClientRect();
+    if (r.width > 0) out[v.model.title.text] = [r.left, r.top, r.right, r.bottom]; } }
+  return out; }"""
+PLAYING = """() => { for (const m of Bokeh.documents[0].all_models)
+  if (m.label === '▶ play / ❚❚ pause') return m.active; return null; }"""
+TIME = "() => document.querySelector('body') && Array.from(Bokeh.documents[0].all_models)" \
+       ".filter((m) => m.css_classes && m.css_classes.includes('sph1d-time')).map((m) => m.text)[0]"
+SIZES = [(1280, 720), (1920, 1080), (390, 844)]
+
+
+@pytest.mark.parametrize("width, height", SIZES)
+def test_the_page_fits_the_screen(browser, guarded, server, tmp_path, width, height):
+    context = browser.new_context(viewport={"width": width, "height": height})
+    page = guarded(context.new_page())
+    try:
+        open_page(page, f"{server}/explorer")
+        wait_for(page, lambda: at_end(page, "t = 0.7500"), timeout=60)
+        assert page.evaluate("() => document.documentElement.scrollWidth") <= width
+        figs = page.evaluate(FIGURES)
+        four = ["density ρ", "pressure p", "velocity u", "gauge velocities u(t)"]
+        for title in four:
+            left, top, right, bottom = figs[title]
+            assert 0 <= left and right <= width + 0.5, (title, figs[title])
+            if width == 1280:  # a projector: the four plots without scrolling
+                assert bottom <= height + 0.5, (title, figs[title])
+        lefts = sorted({round(figs[t][0]) for t in four})
+        if width == 390:
+            assert len(lefts) == 1  # one column
+        if width == 1920:
+            assert len(lefts) == 3  # the width is used: three plots side by side
+        assert page.errors == [], page.errors
+        assert page.blocked == [], page.blocked
+        # `make screenshot` retakes the README's pictures (docs/layout-WIDTH.png)
+        folder = Path(os.environ["SPH1D_SCREENSHOT"]).parent if os.environ.get("SPH1D_SCREENSHOT") else tmp_path
+        page.screenshot(path=str(folder / f"layout-{width}.png"))
+    finally:
+        context.close()
+
+
+def _time(page):
+    return float(re.search(r"t = ([0-9.]+)", page.evaluate(TIME)).group(1))
+
+
+def test_space_plays_and_the_arrows_step_one_frame(page, server):
+    open_page(page, f"{server}/explorer?preset=test-case")
+    wait_for(page, lambda: at_end(page, "t = 0.2000"), timeout=60)
+    assert page.evaluate(PLAYING) is False
+    page.evaluate("() => document.activeElement && document.activeElement.blur()")  # the page, not a control
+    page.keyboard.press("Space")
+    wait_for(page, lambda: page.evaluate(PLAYING) is True)
+    page.keyboard.press("Space")
+    wait_for(page, lambda: page.evaluate(PLAYING) is False)
+    page.wait_for_timeout(300)
+    before = _time(page)
+    page.keyboard.press("ArrowRight")
+    wait_for(page, lambda: _time(page) != before)
+    assert _time(page) == pytest.approx(before + 0.0025, abs=1e-9)  # one frame: frame_dt = 0.0025
+    page.keyboard.press("ArrowLeft")
+    wait_for(page, lambda: _time(page) == pytest.approx(before, abs=1e-9))
+    page.keyboard.press("ArrowLeft")
+    wait_for(page, lambda: _time(page) == pytest.approx(before - 0.0025, abs=1e-9))
+    assert page.evaluate(PLAYING) is False
+    assert page.errors == [], page.errors
+
+
+def test_a_lesson_step_opens_from_its_url_and_next_moves_on(page, server):
+    open_page(page, f"{server}/explorer?lesson=2")
+    wait_for(page, lambda: page.locator(".sph1d-lesson-main", has_text="A soft middle layer").count() > 0)
+    # the step's settings: its preset and end time, and a run of those
+    wait_for(page, lambda: page.evaluate(SLIDER, "end time") == pytest.approx(0.45))
+    assert page.evaluate(SLIDER, "case (paper presets)") == "al-glass-al"
+    wait_for(page, lambda: at_end(page, "t = 0.4500"), timeout=60)
+    assert set(profile(page)["material"]) == {"aluminium", "glass_epoxy"}
+    page.get_by_role("button", name="next ▶").click()
+    wait_for(page, lambda: "lesson=3" in page.url and "preset=test-case-gap" in page.url)
+    wait_for(page, lambda: page.locator(".sph1d-lesson-main", has_text="A gap closing").count() > 0)
+    # the URL now written reproduces step 3 in a new page
+    url = page.url
+    open_page(page, url)
+    wait_for(page, lambda: page.locator(".sph1d-lesson-main", has_text="A gap closing").count() > 0)
+    assert "gap=0.1" in page.url
+    assert page.errors == [], page.errors
+    assert page.blocked == [], page.blocked
