@@ -41,10 +41,12 @@ test-panel110: chromium
 	.venv312/bin/python -m pip install --quiet -e ".[all,test]"
 	NUMBA_CACHE_DIR=$(CURDIR)/.numba-cache-312 .venv312/bin/python -m pytest -q
 
-# the README's picture, taken by the first browser test (other runs write to a temporary folder)
+# the README's pictures, taken by browser tests (other runs write to a temporary folder):
+# docs/screenshot.png and docs/layout-{1280,1920,390}.png
 screenshot: $(STAMP) chromium
 	SPH1D_SCREENSHOT=$(CURDIR)/docs/screenshot.png $(BIN)/python -m pytest -q \
-		tests/browser/test_explorer_page.py::test_page_loads_runs_and_fills_the_gauge_plot
+		tests/browser/test_explorer_page.py::test_page_loads_runs_and_fills_the_gauge_plot \
+		tests/browser/test_teaching.py::test_the_page_fits_the_screen
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/solver_speed.py

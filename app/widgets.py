@@ -12,6 +12,8 @@ Panel's loading.css from the CDN, whatever the resources setting).
 
 import panel as pn
 import param
+from panel.io import resources as _resources
+from panel.template import base as _template_base
 from panel.theme.fast import Fast
 
 from solver import DESCRIPTIONS
@@ -210,6 +212,11 @@ def _responsive(fig, height=FIGURE_HEIGHT):
 #: address is nobody else's business. The Fast design links Google's Open Sans on
 #: every page (Panel 1.9 and 1.10); the system's own sans-serif font is used instead.
 Fast._resources = {k: v for k, v in Fast._resources.items() if k != "font"}
+#: Panel decides per model whether its stylesheets come from the CDN (use_cdn: Bokeh's
+#: "resources" setting, which Panel's own rendering switches for a moment): in some
+#: sessions (2 of 5 runs of the layout tests) components linked loading.css from the
+#: CDN. The server holds every file: never the CDN.
+_resources.use_cdn = _template_base.use_cdn = lambda: False
 SYSTEM_FONT = "system-ui, -apple-system, 'Segoe UI', Roboto, 'Helvetica Neue', Arial, sans-serif"
 
 #: below 760 px (phones) the sidebar goes above the main area: one column
