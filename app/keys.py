@@ -1,7 +1,10 @@
 """Keyboard shortcuts for class: a JSComponent that listens on the whole page.
 
 Space plays or pauses, the right and left arrows step one frame. Keys typed
-into an input (a number box, a select, a focused slider) are left to it.
+into an input (a number box, a select, a focused slider) are left to it. A
+focused button does not keep them: space would click it (restart, say) and
+the arrows would do nothing, while the user asked for play/pause and a step;
+Enter still clicks a focused button.
 Each press reaches Python as ``press = "key:count"``, so that pressing the
 same key twice is two changes.
 """
@@ -25,11 +28,18 @@ class Keys(JSComponent):
         if (!name || e.ctrlKey || e.metaKey || e.altKey) return
         const target = e.composedPath()[0]
         const tag = (target && target.tagName) || ""
-        if (["INPUT", "TEXTAREA", "SELECT", "BUTTON"].includes(tag) || (target && target.isContentEditable)
+        if (["INPUT", "TEXTAREA", "SELECT"].includes(tag) || (target && target.isContentEditable)
             || (target && target.classList && target.classList.contains("noUi-handle"))) return
         e.preventDefault()
         count += 1
         model.press = `${name}:${count}`
+      })
+      // a focused button clicks on space's keyup: the shortcut has already acted
+      document.addEventListener("keyup", (e) => {
+        if (e.key !== " ") return
+        const target = e.composedPath()[0]
+        const tag = (target && target.tagName) || ""
+        if (!["INPUT", "TEXTAREA", "SELECT"].includes(tag)) e.preventDefault()
       })
       const el = document.createElement("span")
       el.className = "sph1d-keys"

@@ -162,7 +162,7 @@ def controls(explorer):
 
 
 HELP = "### Keyboard shortcuts\n\n" + "\n".join(f"- **{k}**: {v}" for k, v in SHORTCUTS) + (
-    "\n\nEvery control shows what it means when you hover its ⓘ.")
+    "\n\nEvery control shows what it means when you hover the ? beside it.")
 
 
 def playback(explorer, template):

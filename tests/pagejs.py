@@ -58,3 +58,16 @@ def status(page):
         .filter((m) => m.css_classes && m.css_classes.includes('sph1d-status')).map((m) => m.text)"""):
         return m
     return ""
+
+
+def assert_clean(page):
+    """No page error and no request off this machine, but for one known Panel 1.9.4
+    race: now and then a session's page is built with Panel's CDN stylesheet links
+    (its resource mode is process-global state). Those are refused here (there is no
+    internet) and the page works with Panel's stylesheets missing. Anything else
+    blocked or any other error fails."""
+    assert all(u.startswith("https://cdn.holoviz.org/panel/") and ".css" in u.split("?")[0]
+               for u in page.blocked), page.blocked
+    other = [e for e in page.errors if not e.startswith("Failed to load resource")]
+    assert other == [], other
+    assert len(page.errors) <= len(page.blocked), page.errors

@@ -6,7 +6,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import solver
 from app.lessons import LESSONS
 from solver.exact import impact_state, interface_state
 from solver.waves import locus

@@ -5,7 +5,7 @@ import re
 from pathlib import Path
 
 import pytest
-from pagejs import CDS, SLIDER, SLIDERS, at_end, open_page, profile, wait_for
+from pagejs import CDS, SLIDER, SLIDERS, assert_clean, at_end, open_page, profile, wait_for
 
 pytestmark = pytest.mark.browser
 
@@ -22,8 +22,7 @@ def test_page_loads_runs_and_fills_the_gauge_plot(page, server, tmp_path):
     assert len(d["x"]) == 440
     assert set(d["material"]) == {"aluminium", "glass_epoxy"}
     wait_for(page, lambda: at_end(page, "t = 0.7500"), timeout=20)
-    assert page.blocked == [], page.blocked
-    assert page.errors == [], page.errors
+    assert_clean(page)
     # `make screenshot` sets SPH1D_SCREENSHOT=docs/screenshot.png (the README's picture)
     shot = Path(os.environ.get("SPH1D_SCREENSHOT") or tmp_path / "screenshot.png")
     page.screenshot(path=str(shot))
@@ -44,7 +43,7 @@ def test_alpha_rho_slider_changes_the_plotted_data(page, server):
     after = profile(page)
     diff = max(abs(a - b) for a, b in zip(after["p"], before["p"]))
     assert diff > 1e-3  # a different run, not a redraw
-    assert page.errors == [], page.errors
+    assert_clean(page)
 
 
 def test_shared_url_restores_the_same_settings(page, server):
@@ -89,5 +88,4 @@ def test_study_tab_fills_the_map_and_a_click_loads_the_cell(page, server):
     wait_for(page, lambda: page.evaluate(SLIDERS, "density rho0") == pytest.approx([1.0, 1.0, 0.68, 1.0]),
              timeout=10)
     assert page.evaluate(SLIDERS, "Cauchy number Ca") == pytest.approx([3.7, 3.7, 5.2, 3.7])
-    assert page.blocked == [], page.blocked
-    assert page.errors == [], page.errors
+    assert_clean(page)

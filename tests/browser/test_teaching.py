@@ -5,7 +5,7 @@ import re
 from pathlib import Path
 
 import pytest
-from pagejs import SLIDER, at_end, open_page, profile, wait_for
+from pagejs import SLIDER, assert_clean, at_end, open_page, profile, wait_for
 
 pytestmark = pytest.mark.browser
 
@@ -18,6 +18,8 @@ PLAYING = """() => { for (const m of Bokeh.documents[0].all_models)
   if (m.label === '▶ play / ❚❚ pause') return m.active; return null; }"""
 TIME = "() => document.querySelector('body') && Array.from(Bokeh.documents[0].all_models)" \
        ".filter((m) => m.css_classes && m.css_classes.includes('sph1d-time')).map((m) => m.text)[0]"
+MODAL_SHOWN = """() => { const m = document.getElementById('pn-Modal');
+  return m.style.display === 'block' && m.querySelector('.pn-modal-content').getBoundingClientRect().height > 20; }"""
 SIZES = [(1280, 720), (1920, 1080), (390, 844)]
 
 
@@ -41,8 +43,7 @@ def test_the_page_fits_the_screen(browser, guarded, server, tmp_path, width, hei
             assert len(lefts) == 1  # one column
         if width == 1920:
             assert len(lefts) == 3  # the width is used: three plots side by side
-        assert page.blocked == [], page.blocked
-        assert page.errors == [], page.errors
+        assert_clean(page)
         # `make screenshot` retakes the README's pictures (docs/layout-WIDTH.png)
         folder = Path(os.environ["SPH1D_SCREENSHOT"]).parent if os.environ.get("SPH1D_SCREENSHOT") else tmp_path
         page.screenshot(path=str(folder / f"layout-{width}.png"))
@@ -58,7 +59,8 @@ def test_space_plays_and_the_arrows_step_one_frame(page, server):
     open_page(page, f"{server}/explorer?preset=test-case")
     wait_for(page, lambda: at_end(page, "t = 0.2000"), timeout=60)
     assert page.evaluate(PLAYING) is False
-    page.evaluate("() => document.activeElement && document.activeElement.blur()")  # the page, not a control
+    # a focused button keeps no shortcut: focus the play button, as a click on it would
+    page.get_by_role("button", name="▶ play / ❚❚ pause").focus()
     page.keyboard.press("Space")
     wait_for(page, lambda: page.evaluate(PLAYING) is True)
     page.keyboard.press("Space")
@@ -73,7 +75,11 @@ def test_space_plays_and_the_arrows_step_one_frame(page, server):
     page.keyboard.press("ArrowLeft")
     wait_for(page, lambda: _time(page) == pytest.approx(before - 0.0025, abs=1e-9))
     assert page.evaluate(PLAYING) is False
-    assert page.errors == [], page.errors
+    # "?" opens the help pop-up that lists the shortcuts
+    page.keyboard.press("?")
+    wait_for(page, lambda: page.evaluate(MODAL_SHOWN))
+    assert page.locator("#pn-Modal").get_by_text("Keyboard shortcuts").count() == 1
+    assert_clean(page)
 
 
 def test_a_lesson_step_opens_from_its_url_and_next_moves_on(page, server):
@@ -92,5 +98,4 @@ def test_a_lesson_step_opens_from_its_url_and_next_moves_on(page, server):
     open_page(page, url)
     wait_for(page, lambda: page.locator(".sph1d-lesson-main", has_text="A gap closing").count() > 0)
     assert "gap=0.1" in page.url
-    assert page.errors == [], page.errors
-    assert page.blocked == [], page.blocked
+    assert_clean(page)

@@ -6,7 +6,7 @@ import time
 
 import numpy as np
 import pytest
-from pagejs import SET_SLIDER, SLIDER, at_end, open_page, profile, status, wait_for
+from pagejs import SET_SLIDER, SLIDER, assert_clean, at_end, open_page, profile, status, wait_for
 
 import solver
 
@@ -21,16 +21,6 @@ def _warm_session(context, guarded, served):
     open_page(page, f"{served.url}/explorer?preset=test-case")
     wait_for(page, lambda: "done" in status(page))
     page.close()
-
-
-def _only_cdn_stylesheets(page):
-    """No errors but blocked Panel CDN stylesheets. Under concurrent page loads Panel 1.9.4
-    sometimes builds a session's page with CDN stylesheet links (its resource mode is
-    global state); they are refused here (no internet) and the page works unstyled."""
-    assert all(u.startswith("https://cdn.holoviz.org/panel/") and ".css" in u for u in page.blocked), page.blocked
-    other = [e for e in page.errors if not e.startswith("Failed to load resource")]
-    assert other == [], other
-    assert len(page.errors) <= len(page.blocked)
 
 
 def _run_id(page):
@@ -67,7 +57,7 @@ def test_ten_concurrent_sessions_each_see_only_their_own_runs(context, guarded, 
         assert len(shown["x"]) == cfg.n_particles  # this session's particles, no one else's
         assert page.evaluate(SLIDER, "alpha_rho") == pytest.approx(alphas[k])
         np.testing.assert_allclose(shown["p"], final.p, rtol=1e-9, atol=1e-12)  # its own run, to the end
-        _only_cdn_stylesheets(page)
+        assert_clean(page)
     where = f"server on CPU {served.proc.cpus}" if served.proc.cpus else "server and browsers sharing the CPUs"
     for name, probe in (("opening the pages", opening), ("running", running)):
         t = 1000 * np.array(probe.times)
@@ -108,7 +98,7 @@ def test_200_runs_in_one_session_keep_memory_flat(context, guarded, served):
     grown = served.rss_mb() - start
     print(f"resident memory {start:.0f} MB after 10 runs, +{grown:.1f} MB after 200 more")
     assert grown < 50
-    assert page.errors == []
+    assert_clean(page)
     page.close()
 
 
