@@ -103,7 +103,8 @@ def _materials_table(explorer):
 
 
 def _check(explorer, pname, name):
-    return with_tip(pn.widgets.Checkbox.from_param(explorer.param[pname], name=name), _tip(explorer, pname))
+    return with_tip(pn.widgets.Checkbox.from_param(explorer.param[pname], name=name, sizing_mode="stretch_width"),
+                    _tip(explorer, pname))
 
 
 def lesson_card(explorer):
