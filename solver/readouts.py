@@ -85,8 +85,9 @@ def measure(result):
     bodies = config.bodies
     x0 = initial_particles(config).x
     margin = MARGIN_H * config.eta / config.n_per_length
+    cross = crossings(config)
     out = []
-    for c in crossings(config):
+    for c in cross:
         trans = refl = None
         if c.ahead >= 0:
             depth = PASSED * bodies[c.ahead].thickness
@@ -101,10 +102,9 @@ def measure(result):
         out.append(CrossingReadout(c, trans, refl))
 
     arrivals = {}
-    entry = {k: c for k, c in enumerate(crossings(config), 1) if c.ahead >= 0}
     for k, (name, t_pred) in enumerate(gauge_arrivals(config).items(), 1):
         u = result.gauges[:, k - 1]
-        half = 0.5 * (entry[k - 1].u - u[0]) if k > 1 else 0.5 * (entry[1].u - u[0])
+        half = 0.5 * (cross[k - 1].u - u[0])  # cross[k - 1] launched the shock into layer k
         crossed = np.nonzero(np.abs(u - u[0]) >= abs(half))[0] if half != 0 else np.array([], int)
         if crossed.size == 0 or crossed[0] == 0:
             arrivals[name] = (t_pred, None)
