@@ -32,32 +32,58 @@ def split_cpus():
     return (cpus[:1], cpus[1:]) if len(cpus) >= 2 else (None, cpus)
 
 
-def start_server(port, extra=(), timeout=120, cpus=None):
+#: how long a page's session waits for its websocket (Bokeh's default 15 s): under a
+#: crowd the socket comes seconds after the page (the event loop is building the
+#: pages queued before it), and an expired session is built a second time
+SESSION_LIFETIME_MS = 15000
+
+
+def serve_args(origins, lifetime_ms=SESSION_LIFETIME_MS):
+    """The ``panel serve`` arguments every explorer process runs with (the app first).
+
+    A closed page's session, too, is destroyed ``lifetime_ms`` after its socket
+    closed (checked every second): its threads end then."""
+    args = [str(ROOT / "app" / "explorer.py"), "--liveness", "--warm",
+            "--check-unused-sessions", "1000", "--unused-session-lifetime", str(lifetime_ms)]
+    for origin in origins:
+        args += ["--allow-websocket-origin", origin]
+    return args
+
+
+def start_server(port, extra=(), timeout=120, cpus=None, origins=None, wait=True):
     """Serve app/explorer.py on 127.0.0.1:port; returns the Popen once /liveness answers.
 
     ``cpus``: CPU numbers to run the server on (Linux ``taskset``), so that a load
     test's browsers on the other CPUs cannot starve it; ``proc.cpus`` says what was
-    applied (None: all). The server's output goes to a file (``proc.log_path``), not
-    to a pipe: a pipe nobody reads fills up (64 KiB) and then blocks the server."""
+    applied (None: all). ``origins``: the host:port browsers use (behind a proxy,
+    the proxy's). ``wait=False`` returns at once: call ``proc.wait_ready()``.
+    The server's output goes to a file (``proc.log_path``), not to a pipe: a pipe
+    nobody reads fills up (64 KiB) and then blocks the server."""
     env = dict(os.environ)
     env.setdefault("NUMBA_CACHE_DIR", str(ROOT / ".numba-cache"))
-    cmd = [sys.executable, "-m", "panel", "serve", str(ROOT / "app" / "explorer.py"),
-           "--port", str(port), "--address", "127.0.0.1",
-           "--allow-websocket-origin", f"localhost:{port}", "--allow-websocket-origin", f"127.0.0.1:{port}",
-           "--liveness", "--warm", "--check-unused-sessions", "500", "--unused-session-lifetime", "1000", *extra]
+    origins = origins or [f"localhost:{port}", f"127.0.0.1:{port}"]
+    cmd = [sys.executable, "-m", "panel", "serve", *serve_args(origins), "--port", str(port),
+           "--address", "127.0.0.1", *extra]
     pinned = sorted(cpus) if cpus and shutil.which("taskset") else None
     if pinned:
         cmd = ["taskset", "-c", ",".join(map(str, pinned)), *cmd]
     log = tempfile.NamedTemporaryFile("w", prefix="sph1d-serve-", suffix=".log", delete=False)
     proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=log, stderr=subprocess.STDOUT)
     log.close()
-    proc.log_path, proc.cpus = log.name, pinned
+    proc.log_path, proc.cpus, proc.port = log.name, pinned, port
+    proc.wait_ready = lambda t=timeout: _wait_ready(proc, t)
+    if wait:
+        _wait_ready(proc, timeout)
+    return proc
+
+
+def _wait_ready(proc, timeout):
     deadline = time.time() + timeout
     while time.time() < deadline:
         if proc.poll() is not None:
             _give_up(proc, "panel serve exited")
         try:
-            with urllib.request.urlopen(f"http://127.0.0.1:{port}/liveness", timeout=2) as r:
+            with urllib.request.urlopen(f"http://127.0.0.1:{proc.port}/liveness", timeout=2) as r:
                 if r.status == 200:
                     return proc
         except OSError:

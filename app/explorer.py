@@ -1,32 +1,37 @@
 """Servable entry point: ``panel serve app/explorer.py`` (URL path /explorer).
 
-Importing this module warms the solver's compiled kernels once per server
-process (``panel serve --warm`` runs it at start-up); each browser session
-gets its own Explorer, whose first run starts when the page has loaded.
+The first session of a server process (``panel serve --warm`` makes one at
+start-up) loads the solver's compiled kernels and computes the runs every
+visitor may ask for (app.shared). Each browser session gets its own Explorer;
+its first run starts at once (a stored run costs nothing) and plays once the
+browser shows the page.
 """
 
 import os
 import sys
 
-import holoviews as hv
 import panel as pn
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 import solver  # noqa: E402
 from app.state import Explorer  # noqa: E402
+from app.page import serve_page  # noqa: E402
+from app.shared import SHARED  # noqa: E402
 from app.widgets import build_page  # noqa: E402
 
-hv.extension("bokeh", logo=False)
 pn.extension(notifications=True, throttled=True)
 pn.config.throttled = True
 
 if not pn.state.cache.get("sph1d-warm"):
     solver.warm_up()
+    SHARED.warm()  # the presets' and lessons' runs, computed once for every visitor
     pn.state.cache["sph1d-warm"] = True
 
 explorer = Explorer()
 if pn.state.curdoc is not None and pn.state.curdoc.session_context is not None:
     explorer.apply_query(pn.state.session_args)
     explorer.attach()
-build_page(explorer).servable(title="sph1d explorer")
+page = build_page(explorer)
+if pn.state.curdoc is not None:
+    serve_page(page, pn.state.curdoc, title="sph1d explorer")

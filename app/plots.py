@@ -1,27 +1,28 @@
-"""Pure functions from solver configs, frames and results to HoloViews objects.
+"""Pure functions from solver configs and frames to the explorer's Bokeh figures.
 
-No session state here. The explorer renders the live figures once with
-HoloViews (``render``) and then streams by writing their Bokeh data sources:
-a HoloViews re-render per frame costs ~200 ms here (measured), a data
-assignment ~2 ms. The compare figures, updated once per finished run, are
-rendered anew each time.
-Dimensions: ``x`` is shared by the three profile plots (so their x axes are
-linked); ``rho``, ``p``, ``u`` are distinct, each with a fixed range per
-configuration (``axis_ranges``) so the axes stay still during a run.
+No session state here. The figures are built once per page with Bokeh directly
+and then only their data sources are written: HoloViews built the same figures
+in 0.20 s each, Bokeh in 0.017 s, and a data assignment costs ~2 ms (measured,
+benchmarks/page_build.py). Every glyph is one model: the browser makes the
+selection and hover looks itself, so a page carries a third of the models.
+Axes: the three profile figures share one x range (linked), each quantity
+has a fixed range per configuration (``axis_ranges``) so the axes stay still.
 """
 
-import holoviews as hv
-import holoviews.plotting.bokeh  # noqa: F401  (registers the backend for hv.render)
 import numpy as np
-from bokeh.document import Document
-from bokeh.models import CDSView
+from bokeh.models import (ColorBar, ColumnDataSource, HoverTool, Legend, LegendItem, Line, LinearColorMapper,
+                          Range1d, Scatter, Segment, Span)
+from bokeh.palettes import RdBu11
+from bokeh.plotting import figure
 
 from solver.exact import impact_state
 from solver.export import material_labels
 
 PALETTE = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf")
 QUANTITIES = {"rho": "density ρ", "p": "pressure p", "u": "velocity u"}
-X = hv.Dimension("x", label="x (units of L)")
+X_LABEL = "x (units of L)"
+TOOLS = "pan,wheel_zoom,box_zoom,reset,save"
+COOLWARM = tuple(reversed(RdBu11))  # blue: tension, red: compression
 
 
 def material_colors(config):
@@ -73,36 +74,61 @@ def empty_columns():
             "i": np.zeros(0, dtype=int), "layer": np.zeros(0, dtype=str)}
 
 
-def profile_element(quantity, ranges, height=230, width=640):
-    """One quantity against x: particles coloured by material (a colour column:
-    a categorical map needs its factors up front), interfaces as dashed segments."""
-    dim = hv.Dimension(quantity, label=QUANTITIES[quantity], range=ranges[quantity])
+def _figure(title, x_range, y_range, x_label, y_label, height, tools=TOOLS, **kw):
+    """A figure that fills its cell's width: the explorer's common frame.
+
+    Canvas, not WebGL: for a few thousand points canvas is as fast on a GPU and ~20x
+    faster where WebGL falls back to software (headless browsers, VMs)."""
+    return figure(title=title, x_range=x_range, y_range=y_range, x_axis_label=x_label, y_axis_label=y_label,
+                  height=height, sizing_mode="stretch_width", min_width=280, tools=tools,
+                  output_backend="canvas", **kw)
+
+
+def _line(fig, source, x, y, **visuals):
+    """A line on ``source``: one glyph model (the selection looks are made in the browser)."""
+    return fig.add_glyph(source, Line(x=x, y=y, **visuals))
+
+
+def profile_figure(quantity, ranges, particles, interfaces, ref_profile, x_range=None, height=245):
+    """One quantity against x: the particles coloured by material (their ``color``
+    column), the interfaces as dashed segments, the reference as a black line.
+    Returns (figure, reference renderer)."""
+    label = QUANTITIES[quantity]
+    fig = _figure(label, x_range or Range1d(*ranges["x"]), Range1d(*ranges[quantity]), X_LABEL, label, height)
+    points = fig.add_glyph(particles, Scatter(x="x", y=quantity, size=3.5, fill_color={"field": "color"},
+                                              line_color=None))
+    fig.add_glyph(interfaces, Segment(x0="x0", y0="y0", x1="x1", y1="y1", line_color="#555555",
+                                      line_dash="dashed", line_width=1))
+    ref = _line(fig, ref_profile, "x", "ref_" + quantity, line_color="black", line_width=1.2, line_alpha=0.8)
+    fig.add_layout(Legend(items=[LegendItem(label="reference", renderers=[ref])], location="top_right"))
     others = [d for d in ("rho", "p", "u", "h") if d != quantity]
-    points = hv.Scatter(empty_columns(), X, [dim, "material", "color"] + others).opts(
-        color="color", size=3.5, line_color=None, tools=["hover"],
-        hover_tooltips=[("x", "@x{0.0000}"), (quantity, f"@{quantity}{{0.0000}}"),
-                        ("material", "@material"), *[(d, f"@{d}{{0.0000}}") for d in others]])
-    lines = hv.Segments(([], [], [], [])).opts(
-        color="#555555", line_dash="dashed", line_width=1)
-    ref = hv.Curve(([], []), X, hv.Dimension("ref_" + quantity, label=QUANTITIES[quantity]),
-                   label="reference").opts(color="black", line_width=1.2, alpha=0.8)
-    return hv.Overlay([points, lines, ref]).opts(
-        xlim=ranges["x"], ylim=ranges[quantity], height=height, width=width,
-        title=QUANTITIES[quantity])
+    fig.add_tools(HoverTool(renderers=[points], tooltips=[
+        ("x", "@x{0.0000}"), (quantity, f"@{quantity}{{0.0000}}"), ("material", "@material"),
+        *[(d, f"@{d}{{0.0000}}") for d in others]]))
+    return fig, ref
 
 
-def gauge_element(names, ranges, height=300, width=640):
-    """Velocity histories u(t) at the Lagrangian gauges, and a playhead line."""
-    t = hv.Dimension("t", label="t", range=ranges["t"])
-    colors = [PALETTE[k % len(PALETTE)] for k in range(len(names))]
-    curves = [hv.Curve(([], []), t, hv.Dimension(g, label="u", range=ranges["u"]), label=f"gauge {g}")
-              .opts(line_width=2, tools=["hover"], color=col) for g, col in zip(names, colors)]
-    refs = [hv.Curve(([], []), t, hv.Dimension("ref_" + g, label="u"), label=f"reference {g}")
-            .opts(line_width=1.2, line_dash="dashed", color=col) for g, col in zip(names, colors)]
-    playhead = hv.VLine(0.0).opts(color="#999999", line_width=1)
-    return hv.Overlay(curves + refs + [playhead]).opts(
-        xlim=ranges["t"], ylim=ranges["u"], height=height, width=width,
-        legend_position="top_left", title="gauge velocities u(t)")
+def gauge_figure(names, ranges, ref_gauges, height=245):
+    """Velocity histories u(t) at the Lagrangian gauges (one source per gauge, so a
+    run's new rows are streamed), the reference's dashed, and the playhead.
+    Returns (figure, {gauge: source}, reference renderers, playhead)."""
+    fig = _figure("gauge velocities u(t)", Range1d(*ranges["t"]), Range1d(*ranges["u"]), "t", "u", height)
+    sources, items, refs = {}, [], []
+    for k, g in enumerate(names):
+        sources[g] = ColumnDataSource({"t": np.zeros(0), g: np.zeros(0)})
+        r = _line(fig, sources[g], "t", g, line_color=PALETTE[k % len(PALETTE)], line_width=2)
+        items.append(LegendItem(label=f"gauge {g}", renderers=[r]))
+    for k, g in enumerate(names):
+        r = _line(fig, ref_gauges, "t", "ref_" + g, line_color=PALETTE[k % len(PALETTE)], line_width=1.2,
+                  line_dash="dashed")
+        refs.append(r)
+        items.append(LegendItem(label=f"reference {g}", renderers=[r]))
+    playhead = Span(location=0.0, dimension="height", line_color="#999999", line_width=1)
+    fig.add_layout(playhead)
+    fig.add_layout(Legend(items=items, location="top_left"))
+    fig.add_tools(HoverTool(tooltips=[("t", "$x{0.0000}"), ("u", "$y{0.0000}")],
+                            renderers=[it.renderers[0] for it in items[:len(names)]]))
+    return fig, sources, refs, playhead
 
 
 def xt_columns(frames, counts, max_points=40_000):
@@ -121,57 +147,25 @@ def xt_columns(frames, counts, max_points=40_000):
     return (x, t, p), times, paths
 
 
-def xt_element(frames, counts, ranges, max_points=40_000, height=320, width=640):
-    """Pressure over space and time (one point per particle per frame, thinned to
-    about ``max_points``), with the body interfaces drawn as particle paths."""
-    t_dim = hv.Dimension("t", label="t", range=ranges["t"])
-    p_dim = hv.Dimension("p", label="pressure p")
-    (x, t, p), times, paths = xt_columns(frames, counts, max_points)
-    points = hv.Points((x, t, p), [X, t_dim], [p_dim]).opts(
-        color="p", cmap="coolwarm", clim=(-max(ranges["p"]), max(ranges["p"])), colorbar=True,
-        size=2, marker="square", line_color=None, tools=["hover"])
-    lines = [hv.Curve((xs, times), X, t_dim).opts(color="black", line_width=1.5) for xs in paths]
-    return hv.Overlay([points] + lines).opts(
-        xlim=ranges["x"], ylim=ranges["t"], height=height, width=width,
-        title="x-t diagram: pressure, interfaces as particle paths", show_legend=False)
-
-
-def render(element):
-    """The Bokeh figure HoloViews builds for ``element``.
-
-    The HoloViews plot is moved to a private Document: left on the session's
-    document, its session-destroyed hook removes itself while Bokeh iterates
-    those hooks ("Set changed size during iteration" at ``panel serve --warm``)."""
-    plot = hv.renderer("bokeh").get_plot(element)
-    plot.document = Document()  # unregisters the hook from the session's document
-    # HoloViews picks WebGL; for a few thousand points canvas is as fast on a
-    # GPU and ~20x faster where WebGL falls back to software (headless, VMs)
-    plot.state.output_backend = "canvas"
-    return plot.state
-
-
-def source_with(fig, column):
-    """The data source of the renderer of ``fig`` whose data has ``column``."""
-    for r in fig.renderers:
-        if column in getattr(r, "data_source", {}).data:
-            return r.data_source
-    raise KeyError(column)
-
-
-def share_source(fig, column, source):
-    """Point the renderer of ``fig`` that draws ``column`` at ``source``; returns the renderer.
-
-    Renderers already on ``source`` are skipped: ``source`` may hold several curves'
-    columns (the reference gauges), and the first one pointed at it would match them
-    all (the reference at gauges B and C was never drawn)."""
-    for r in fig.renderers:
-        if getattr(r, "data_source", None) is source:
-            continue
-        if column in getattr(r, "data_source", {}).data:
-            r.data_source = source
-            r.view = CDSView()
-            return r
-    raise KeyError(column)
+def xt_figure(n_interfaces, ranges, height=340):
+    """Pressure over space and time (one square per particle per frame), with the
+    body interfaces drawn as particle paths. Returns (figure, points source, path sources,
+    colour mapper)."""
+    fig = _figure("x-t diagram: pressure, interfaces as particle paths", Range1d(*ranges["x"]),
+                  Range1d(*ranges["t"]), X_LABEL, "t", height)
+    top = max(ranges["p"])
+    mapper = LinearColorMapper(palette=COOLWARM, low=-top, high=top)
+    points = ColumnDataSource({"x": np.zeros(0), "t": np.zeros(0), "p": np.zeros(0)})
+    r = fig.add_glyph(points, Scatter(x="x", y="t", marker="square", size=2, line_color=None,
+                                      fill_color={"field": "p", "transform": mapper}))
+    paths = []
+    for _ in range(n_interfaces):
+        paths.append(ColumnDataSource({"x": np.zeros(0), "t": np.zeros(0)}))
+        _line(fig, paths[-1], "x", "t", line_color="black", line_width=1.5)
+    fig.add_layout(ColorBar(color_mapper=mapper, title="p", width=10), "right")
+    fig.add_tools(HoverTool(renderers=[r], tooltips=[("x", "@x{0.0000}"), ("t", "@t{0.0000}"),
+                                                     ("p", "@p{0.0000}")]))
+    return fig, points, paths, mapper
 
 
 def legend_html(colors):
@@ -182,13 +176,15 @@ def legend_html(colors):
     return f'<div class="sph1d-legend" style="font-size:13px">{items}</div>'
 
 
-def compare_plot(curves, gauge, t_end, u_range, height=230, width=640):
-    """Gauge ``gauge`` of several runs (label -> (t, u)), as in the paper's Figs. 6-8."""
-    items = [hv.Curve((t, u), hv.Dimension("t", range=(0, t_end)),
-                      hv.Dimension("u_" + gauge, label="u"), label=label).opts(line_width=2)
-             for label, (t, u) in curves.items()]
-    if not items:
-        items = [hv.Curve(([], []), "t", hv.Dimension("u_" + gauge, label="u"))]
-    return hv.Overlay(items).opts(title=f"velocity at gauge {gauge}", xlim=(0, t_end), ylim=u_range,
-                                  height=height, width=width, legend_position="top_left",
-                                  tools=["hover"], framewise=False)
+def compare_figure(labels, gauge, t_end=0.75, u_range=(-0.6, 0.6), height=245):
+    """Gauge ``gauge`` of several runs, one line per possible label, as in the paper's
+    Figs. 6-8. Returns (figure, {label: (source, renderer, legend item)})."""
+    fig = _figure(f"velocity at gauge {gauge}", Range1d(0.0, t_end), Range1d(*u_range), "t", "u", height)
+    curves, column = {}, "u_" + gauge
+    for k, label in enumerate(labels):
+        src = ColumnDataSource({"t": np.zeros(0), column: np.zeros(0)})
+        r = _line(fig, src, "t", column, line_color=PALETTE[k % len(PALETTE)], line_width=2)
+        curves[label] = (src, r, LegendItem(label=label, renderers=[r]))
+    fig.add_layout(Legend(items=[c[2] for c in curves.values()], location="top_left"))
+    fig.add_tools(HoverTool(tooltips=[("t", "$x{0.0000}"), ("u", "$y{0.0000}")]))
+    return fig, curves

@@ -13,13 +13,13 @@ particles' (u, p) at the playhead move over them, one colour per material:
 a plateau is a cluster on a match point, a shock a line of points between
 two states.
 
-Built once per page without HoloViews (a few ms); a new configuration
+Built once per page with Bokeh directly (a few ms); a new configuration
 rewrites the line and point sources, a frame moves nothing here but the
 particles, whose source is the profiles' own.
 """
 
 import numpy as np
-from bokeh.models import ColumnDataSource, HoverTool, LabelSet
+from bokeh.models import ColumnDataSource, HoverTool, LabelSet, MultiLine, Scatter
 from bokeh.plotting import figure
 
 from solver.waves import crossings, locus
@@ -66,18 +66,21 @@ def match_columns(config):
             "name": [c.name for c in cross], "reflected": [c.reflected for c in cross]}
 
 
-def pu_figure(particles, height=320, width=460):
-    """The p-u figure; ``particles`` is the profiles' data source (u, p, material, layer, i)."""
-    fig = figure(height=height, width=width, title="p-u plane: Hugoniot loci and impedance matches",
-                 x_axis_label="particle velocity u", y_axis_label="pressure p", tools="pan,wheel_zoom,reset,save",
-                 output_backend="canvas", css_classes=["sph1d-pu"])
+def pu_figure(particles, height=360):
+    """The p-u figure (fills its cell's width); ``particles`` is the profiles' data source
+    (u, p, material, layer, i). Each glyph is one model (app.plots)."""
+    fig = figure(height=height, sizing_mode="stretch_width", min_width=280,
+                 title="p-u plane: Hugoniot loci and impedance matches", x_axis_label="particle velocity u",
+                 y_axis_label="pressure p", tools="pan,wheel_zoom,reset,save", output_backend="canvas",
+                 css_classes=["sph1d-pu"])
     lines = ColumnDataSource({"xs": [], "ys": [], "color": [], "dash": [], "name": []})
-    fig.multi_line("xs", "ys", source=lines, line_color="color", line_dash="dash", line_width=1.6,
-                   alpha=0.85)
-    cloud = fig.scatter("u", "p", source=particles, color="color", size=4, alpha=0.8, line_color=None)
+    fig.add_glyph(lines, MultiLine(xs="xs", ys="ys", line_color={"field": "color"}, line_dash={"field": "dash"},
+                                   line_width=1.6, line_alpha=0.85))
+    cloud = fig.add_glyph(particles, Scatter(x="u", y="p", fill_color={"field": "color"}, size=4, fill_alpha=0.8,
+                                             line_color=None))
     points = ColumnDataSource({"u": [], "p": [], "label": [], "name": [], "reflected": []})
-    match = fig.scatter("u", "p", source=points, size=11, fill_color="white", line_color="black",
-                        line_width=2, marker="circle")
+    match = fig.add_glyph(points, Scatter(x="u", y="p", size=11, fill_color="white", line_color="black",
+                                          line_width=2, marker="circle"))
     fig.add_layout(LabelSet(x="u", y="p", text="label", source=points, x_offset=7, y_offset=4,
                             text_font_size="12px", text_font_style="bold"))
     fig.add_tools(HoverTool(renderers=[cloud], tooltips=[("particle", "@i"), ("layer", "@layer"),

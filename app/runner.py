@@ -60,6 +60,7 @@ class RunRecord(Job):
         self.result = None
         self.readouts = None  # solver.readouts.Readouts of the finished run
         self.first_frame_at = None
+        self.stored = False  # True: the frames are the process's shared run (app.shared)
 
     def _add(self, frame):
         if self.first_frame_at is None:
@@ -97,22 +98,33 @@ class ReferenceRecord(Job):
 
 
 class BatchRecord(Job):
-    """Several configs one after the other (the compare view): label -> Result or error."""
+    """Several configs one after the other (the compare view): label -> Result or error.
 
-    def __init__(self, configs):
+    ``store`` (app.shared.SharedRuns): results it holds are taken from it, and
+    the runs it wants are given to it."""
+
+    def __init__(self, configs, store=None):
         super().__init__()
         self.configs = dict(configs)
         self.results = {}
         self.errors = {}
+        self.store = store
 
     def execute(self, should_stop):
         for label, config in self.configs.items():
             if should_stop():
                 return
+            hit = self.store.gauges(config) if self.store is not None else None
+            if hit is not None:
+                self.results[label] = hit
+                continue
             try:
                 self.results[label] = simulate(config, should_stop=should_stop, keep_frames=False)
             except SimulationError as exc:
                 self.errors[label] = str(exc)
+            else:
+                if self.store is not None and not self.results[label].cancelled:
+                    self.store.keep_gauges(config, self.results[label])
 
     @property
     def progress(self):

@@ -34,14 +34,15 @@ from .lessons import LESSONS
 from .live import LiveFigures
 from .readouts_view import readouts_html
 from .runner import BatchRecord, ReferenceRecord, Runner, RunRecord
+from .shared import SHARED
 from .study_view import StudyView
 
 log = logging.getLogger(__name__)
 panel_writes.mend()  # else a run's last updates can stay queued in Panel forever
 
 TICK_MS = 40
-LOOP_SHARE_MS = 8  # per open session: 5 sessions or fewer tick every 40 ms, 10 every 80 ms
-_OPEN = weakref.WeakSet()  # the Explorers of this server process that are not closed
+LOOP_SHARE_MS = 8  # per shown page: 5 pages or fewer tick every 40 ms, 10 every 80 ms
+_OPEN = weakref.WeakSet()  # the Explorers of this process whose page is shown in a browser, not closed
 REFERENCE_CELLS = 1500  # per unit length: ~4x finer than the SPH's L1 error at n = 400, ~0.2 s a case
 #: playback speeds of the slow / normal / fast buttons (time units per second)
 SPEEDS = {"slow": 0.05, "normal": 0.25, "fast": 1.0}
@@ -171,7 +172,6 @@ class Explorer(param.Parameterized):
         self.study = StudyView(self)
         if self._doc is not None and self._doc.session_context is not None:
             pn.state.on_session_destroyed(self._on_session_destroyed)
-            _OPEN.add(self)
 
     # ----- configuration ------------------------------------------------
     def _apply_preset(self, name):
@@ -271,18 +271,24 @@ class Explorer(param.Parameterized):
 
     # ----- running --------------------------------------------------------
     def attach(self):
-        """In a server session: tick every TICK_MS; the first tick starts the first run.
+        """In a server session: the first run starts at once (computing while the browser
+        loads the page; a stored run costs nothing), and once the browser shows the page
+        a tick every TICK_MS draws it.
 
-        Bokeh's own periodic callback, not Panel's: Panel's waits for the
-        browser's "document ready". No thread starts before a tick, so the
-        ``--warm`` and ``/liveness`` sessions, destroyed at once, start none."""
+        Bokeh's own periodic callback, not Panel's (which waits for "document
+        ready" per call), added at ready: a session no browser shows (bokeh.client,
+        the ``--warm`` session) costs the event loop nothing after its build."""
         if self._periodic is None and not self._closed:
-            self._periodic = self._doc.add_periodic_callback(self._first_then_tick, TICK_MS)
+            self._doc.add_timeout_callback(self.start, 0)
+            pn.state.onload(self._on_ready)
 
-    def _first_then_tick(self):
-        if not self._started:
-            self.start()
-        self.tick()
+    def _on_ready(self):
+        """The browser shows the page: from now on ticks draw, and playback's clock runs."""
+        if self._closed or self._periodic is not None:
+            return
+        _OPEN.add(self)
+        self.start()
+        self._periodic = self._doc.add_periodic_callback(self.tick, TICK_MS)
 
     def start(self):
         """First run of the session."""
@@ -302,7 +308,12 @@ class Explorer(param.Parameterized):
             return
         if self._record is not None and self._record.status == "failed":
             self.message = ""  # the error belonged to the previous settings
-        self._record = self.runner.submit(RunRecord(cfg))
+        stored = SHARED.run(cfg)
+        if stored is not None:
+            self.runner.cancel()
+            self._record = stored
+        else:
+            self._record = self.runner.submit(RunRecord(cfg))
         self._view_config(cfg)
         self.live.reset(self._ranges)
         self.live.show_config(cfg, self._colors, self._ranges)
@@ -370,7 +381,10 @@ class Explorer(param.Parameterized):
 
     def _submit_twin(self, cfg):
         twin = replace(cfg, density_term=not cfg.density_term)
-        self._twin = self.twin_runner.submit(RunRecord(twin))
+        stored = SHARED.run(twin)
+        if stored is not None:
+            self.twin_runner.cancel()
+        self._twin = stored or self.twin_runner.submit(RunRecord(twin))
         label = f"with the new term (alpha_rho = {twin.alpha_rho:g})" if twin.density_term \
             else "standard SPH (no density term)"
         self.live.twin_figure.title.text = f"pressure p, {label}"
@@ -428,8 +442,11 @@ class Explorer(param.Parameterized):
         self.status = self._status_text(rec)
         if rec.status == "done" and self._xt_shown is not rec:
             self._xt_shown = rec
+            SHARED.keep(rec)
             self.live.show_xt(rec, self._ranges)
             self._show_readouts(rec)
+        if self._twin is not None and self._twin.status == "done":
+            SHARED.keep(self._twin)
         if rec.status == "done" and not self.playing and self._compare is None:
             self.run_compare()  # once the first run has played, not competing with it
         if rec.status == "failed" and rec.run_id not in self._notified:
@@ -442,6 +459,9 @@ class Explorer(param.Parameterized):
             return "compiling the solver (first run in this server process, a few seconds)..."
         if rec.status == "running":
             return f"running: t = {t_now:.3f} of {rec.config.t_end:g}"
+        if rec.status == "done" and rec.stored:
+            return (f"run {rec.run_id} done: {rec.config.n_particles} particles, {rec.result.n_steps} steps "
+                    f"(computed once in this server process for every visitor)")
         if rec.status == "done":
             wall = rec.finished_at - rec.submitted
             return (f"run {rec.run_id} done: {rec.config.n_particles} particles, {rec.result.n_steps} steps "
@@ -557,7 +577,7 @@ class Explorer(param.Parameterized):
         if not configs:
             self.compare_status = "choose at least one case"
             return
-        self._compare = self.compare_runner.submit(BatchRecord(configs))
+        self._compare = self.compare_runner.submit(BatchRecord(configs, store=SHARED))
         self._compare_sent = -1
         self.compare_status = f"computing {len(configs)} runs..."
 

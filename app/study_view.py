@@ -82,8 +82,15 @@ class StudyView(param.Parameterized):
         self._reset = None  # the new map's layout, drawn by the next tick
         self.source = ColumnDataSource(self._empty())
         self.mapper = LinearColorMapper(palette=Viridis256, nan_color="#dddddd")
-        self.figure = self._figure()
+        self._map = None  # the figure, built when the tab is first opened
         self.source.selected.on_change("indices", self._on_tap)
+
+    @property
+    def figure(self):
+        """The map figure (built on first use: most visitors never open the Study tab)."""
+        if self._map is None:
+            self._map = self._figure()
+        return self._map
 
     # ----- the map -----------------------------------------------------------
     @staticmethod

@@ -5,9 +5,12 @@ imports this module, nor this one app.state).
 Main area, top to bottom: the playback bar, the density, pressure and velocity
 profiles and the gauge histories (two per row from ~900 px, so all four fit a
 1280x720 projector; one column on a phone), the p-u plane and the side-by-side
-twin, then tabs for the readouts, the x-t diagram, Compare and Study (all
-rendered with the page: a tab rendered later, when first opened, linked
-Panel's loading.css from the CDN, whatever the resources setting).
+twin, then tabs for the readouts, the x-t diagram, Compare and Study.
+
+Built cheaply, because a class opens the page in the same minute: what is not
+in view is built when first shown. The x-t diagram, Compare and Study when
+their tab is first opened, the twin when switched on (app.live), a collapsed
+card's controls when it is first opened (``lazy_card``).
 """
 
 import panel as pn
@@ -21,6 +24,7 @@ from solver.materials import MATERIALS
 
 from .bodies import BODIES, BODY_TITLES
 from .keys import SHORTCUTS, Keys
+from .live import cell
 
 SIDEBAR_WIDTH = 320
 FIGURE_HEIGHT = 245
@@ -70,7 +74,21 @@ def _slider(explorer, pname, **kw):
     return with_tip(cls.from_param(p, throttled=True, sizing_mode="stretch_width", **kw), _tip(explorer, pname))
 
 
-def _body_card(explorer, body):
+def lazy_card(make, title, collapsed=True, **kw):
+    """A Card whose contents (``make()``, a list) are built when it is first opened:
+    a collapsed card's widgets cost the page build and nobody has seen them."""
+    card = pn.Card(title=title, collapsed=collapsed, sizing_mode="stretch_width", **kw)
+
+    def fill(*_):
+        if not card.collapsed and not card.objects:
+            card.objects = list(make())
+
+    card.param.watch(fill, "collapsed")
+    fill()
+    return card
+
+
+def _body_widgets(explorer, body):
     material = pn.widgets.Select.from_param(explorer.param[f"material_{body}"], name="material",
                                             sizing_mode="stretch_width", description=TIPS["material"])
     rho0 = _slider(explorer, f"rho0_{body}", name="density rho0", format="0.000")
@@ -82,8 +100,12 @@ def _body_card(explorer, body):
 
     explorer.param.watch(lock, f"material_{body}")
     lock()
-    return pn.Card(material, rho0, ca, title=BODY_TITLES[body], collapsed=body != "layer2",
-                   sizing_mode="stretch_width", margin=(4, 0))
+    return [material, rho0, ca]
+
+
+def _body_card(explorer, body):
+    return lazy_card(lambda: _body_widgets(explorer, body), BODY_TITLES[body], collapsed=body != "layer2",
+                     margin=(4, 0))
 
 
 def _materials_table(explorer):
@@ -131,13 +153,12 @@ def controls(explorer):
         _slider(explorer, "alpha_rho", name="alpha_rho", format="0.00"),
         _slider(explorer, "gap", name="gap", format="0.00"),
         sizing_mode="stretch_width")
-    physical = pn.Card(
+    physical = lazy_card(lambda: [
         _slider(explorer, "impact_speed", name="impact speed (km/s)"),
         _slider(explorer, "reference_density", name="projectile density (kg/m3)"),
         _slider(explorer, "spall_strength", name="spall strength (GPa)", format="0.0"),
-        _materials_table(explorer),
-        title="Materials in physical units", collapsed=True, sizing_mode="stretch_width")
-    advanced = pn.Card(
+        _materials_table(explorer)], "Materials in physical units")
+    advanced = lazy_card(lambda: [
         _slider(explorer, "n_per_length", name="particles per unit length"),
         _slider(explorer, "t_end", name="end time", format="0.00"),
         _slider(explorer, "eta", name="smoothing eta = h/dx", format="0.00"),
@@ -147,8 +168,7 @@ def controls(explorer):
                                                description=TIPS["time_step"]),
         pn.widgets.FloatInput.from_param(explorer.param.dt, name="dt (fixed)", step=1e-5,
                                          format="0.000000", sizing_mode="stretch_width", description=TIPS["dt"]),
-        _slider(explorer, "omega", name="CFL omega", format="0.00"),
-        title="Advanced", collapsed=True, sizing_mode="stretch_width")
+        _slider(explorer, "omega", name="CFL omega", format="0.00")], "Advanced")
     gauges = pn.widgets.FileDownload(callback=explorer.gauges_csv, filename="gauges.csv",
                                      label="gauge histories (CSV)", button_type="light",
                                      sizing_mode="stretch_width")
@@ -192,21 +212,9 @@ def playback(explorer, template):
                      "press")
     tips = pn.widgets.TooltipIcon(value="Play or pause (space), step one frame (← →), restart, choose the "
                                         "speed; drag the time slider to see any computed frame.")
-    bar = pn.FlexBox(play, back, fwd, again, speeds, scrub, shown, progress, helper, tips, keys,
-                     flex_wrap="wrap", align_items="center", sizing_mode="stretch_width")
+    bar = wrapping_row(play, back, fwd, again, speeds, scrub, shown, progress, helper, tips, keys,
+                       css=":host { align-items: center; }")
     return pn.Column(bar, status, sizing_mode="stretch_width")
-
-
-def _cell(obj, basis=430):
-    """A main-area figure: grows with the page, two per row from ~2 x basis px, one below."""
-    return pn.pane.Bokeh(obj, sizing_mode="stretch_width", min_width=280, margin=(0, 4),
-                         stylesheets=[f":host {{ flex: 1 1 {basis}px; width: auto !important; }}"])
-
-
-def _responsive(fig, height=FIGURE_HEIGHT):
-    fig.sizing_mode = "stretch_width"
-    fig.height = height
-    return fig
 
 
 #: the page asks nothing of another host: a classroom may be offline, and a visitor's
@@ -232,6 +240,13 @@ PHONE_CSS = """
 """
 
 
+def wrapping_row(*objects, css="", **kw):
+    """A row whose items wrap onto the next line when the page is narrow: a plain
+    Row with CSS flex-wrap (Panel 1.9's FlexBox is a ReactiveHTML model, 4x the
+    build cost of a Row)."""
+    return pn.Row(*objects, sizing_mode="stretch_width", stylesheets=[":host { flex-wrap: wrap; } " + css], **kw)
+
+
 def build_page(explorer):
     """The page of one session's Explorer."""
     live = explorer.live
@@ -240,15 +255,18 @@ def build_page(explorer):
         title="sph1d · shock waves in layered materials", sidebar_width=SIDEBAR_WIDTH, theme_toggle=True,
         header_background="#1f3a5f", accent_base_color="#1f77b4", main_layout=None,
         modal=[pn.pane.Markdown(HELP)], raw_css=[PHONE_CSS], font=SYSTEM_FONT, font_url="")
-    grid = pn.FlexBox(*(_cell(_responsive(figs[q])) for q in ("rho", "p", "u")),
-                      _cell(_responsive(live.gauge_figure)), flex_wrap="wrap",
-                      sizing_mode="stretch_width", css_classes=["sph1d-profiles"])
-    extra = pn.FlexBox(_cell(_responsive(live.pu_figure, 360)), live.twin_pane, flex_wrap="wrap",
-                       sizing_mode="stretch_width")
-    live.twin_pane.sizing_mode = "stretch_width"
-    live.twin_pane.stylesheets = [":host { flex: 1 1 430px; width: auto !important; }"]
-    _responsive(live.twin_figure, 360)
+    grid = wrapping_row(*(cell(figs[q]) for q in ("rho", "p", "u")), cell(live.gauge_figure),
+                        css_classes=["sph1d-profiles"])
+    extra = wrapping_row(cell(live.pu_figure), live.twin_pane)
+    template.main.append(pn.Column(playback(explorer, template), *_notices(explorer), grid, extra,
+                                   _tabs(explorer), sizing_mode="stretch_width"))
+    template.sidebar.append(controls(explorer))
+    return template
 
+
+def _tabs(explorer):
+    """Readouts, x-t diagram, Compare and Study; all but the first are built when opened."""
+    live = explorer.live
     pick = pn.widgets.CheckBoxGroup.from_param(explorer.param.compare_cases, inline=True,
                                                sizing_mode="stretch_width")
     go = pn.widgets.Button(name="compare", button_type="primary", width=120)
@@ -256,14 +274,22 @@ def build_page(explorer):
     compare_block = pn.Column(
         pn.pane.Markdown("Gauge histories of several configurations, computed in the background "
                          "(the paper's Figs. 6-8 by default)."),
-        pick, pn.Row(go, pn.pane.Str(explorer.param.compare_status)),
-        *(_cell(_responsive(f)) for f in live.compare_figures), sizing_mode="stretch_width")
+        pick, pn.Row(go, pn.pane.Str(explorer.param.compare_status)), *live.compare_panes,
+        sizing_mode="stretch_width")
     readouts = pn.pane.HTML(explorer.param.readouts, sizing_mode="stretch_width",
                             css_classes=["sph1d-readouts-pane"])
-    tabs = pn.Tabs(("Wave readouts", readouts), ("x-t diagram", _cell(_responsive(live.xt_pane.object, 340))),
-                   ("Compare", compare_block), ("Study", explorer.study.panel()),
-                   sizing_mode="stretch_width", css_classes=["sph1d-tabs"])
+    study = pn.Column(sizing_mode="stretch_width")
+    tabs = pn.Tabs(("Wave readouts", readouts), ("x-t diagram", live.xt_pane), ("Compare", compare_block),
+                   ("Study", study), sizing_mode="stretch_width", css_classes=["sph1d-tabs"])
+    build = {1: live.ensure_xt, 2: live.ensure_compare,
+             3: lambda: study.objects or study.append(explorer.study.panel())}
+    tabs.param.watch(lambda e: build.get(e.new, lambda: None)(), "active")
     explorer.study.tabs = tabs  # a clicked map cell switches back to the first tab
+    return tabs
+
+
+def _notices(explorer):
+    """The material colour key, the reference's errors, the warning and the lesson caption."""
     legend = pn.Row(pn.pane.HTML(explorer.param.legend, margin=(0, 10)),
                     pn.pane.Str(explorer.param.reference_text, css_classes=["sph1d-reference"]),
                     sizing_mode="stretch_width")
@@ -272,7 +298,4 @@ def build_page(explorer):
     lesson = pn.pane.Markdown(explorer.param.lesson_caption, sizing_mode="stretch_width",
                               visible=pn.bind(bool, explorer.param.lesson_caption),
                               css_classes=["sph1d-lesson-main"], styles={"font-size": "13px"})
-    template.sidebar.append(controls(explorer))
-    template.main.append(pn.Column(playback(explorer, template), alert, lesson, legend, grid, extra, tabs,
-                                   sizing_mode="stretch_width"))
-    return template
+    return alert, lesson, legend

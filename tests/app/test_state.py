@@ -158,6 +158,9 @@ def test_compare_runs_the_four_paper_cases(explorer_factory, tick_until):
     ref = solver.simulate(solver.load_case("st-glass-st"), keep_frames=False)
     np.testing.assert_array_equal(g, ref.gauges)
     assert e.compare_status == "4 of 4 runs done"
+    # the figures are built when the Compare tab is first opened, with what ran before
+    assert e.live.compare_figures == [] and e.live.compare_panes[1].object is None
+    e.live.ensure_compare()
     shown = [r for r in e.live.compare_panes[1].object.renderers if r.visible]
     assert len(shown) == 4  # one curve per case at gauge B, the others hidden
     assert max(shown[2].data_source.data["u_B"]) == pytest.approx(ref.gauges[:, 1].max())
@@ -197,7 +200,9 @@ def test_xt_diagram_shows_the_finished_run(explorer_factory, tick_until):
     e = explorer_factory(preset="test-case", speed=2.0)
     e.start()
     tick_until(e, _done(e))
-    fig = e.live.xt_pane.object
+    assert e.live.xt_pane.object is None  # built when its tab is first opened
+    fig = e.live.ensure_xt()
+    assert e.live.xt_pane.object is fig
     points = [r for r in fig.renderers if "p" in r.data_source.data]
     assert len(points) == 1 and len(points[0].data_source.data["p"]) >= 20_000
     paths = [r for r in fig.renderers if r not in points]

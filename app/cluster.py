@@ -1,0 +1,232 @@
+"""Every core: one explorer process per core behind nginx (what ``make serve`` runs).
+
+A session's page is built on its process's event loop, one visitor after
+another, so one process serves a class at the speed of one core. Here N
+``panel serve`` processes listen on loopback ports and Debian's nginx in front
+of them balances new pages by least connections. A page's websocket must reach
+the process that built the page (else that process builds the whole page a
+second time, from the session token): nginx answers each page with a cookie
+naming the process that served it, and sends the page's websocket there.
+nginx also serves Bokeh's and Panel's static files itself, so a new browser's
+~5 MB of JavaScript costs the app processes nothing.
+
+Why not ``panel serve --num-procs N``: its children share one listening
+socket, so a page and its websocket land in different processes as often as
+not (holoviz/panel#6678), and every such visitor's page is built twice.
+
+    python -m app.cluster --port 5006 --address localhost          # serve
+    python -m app.cluster --nginx-config --backend app1:5006 ...   # print a proxy config
+
+Without nginx on the machine it says so and serves with one process.
+"""
+
+import argparse
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.request
+from pathlib import Path
+
+from .devserver import free_port, serve_args, start_server, stop_server
+
+COOKIE = "sph1d_replica"
+
+
+def _static_dirs():
+    """(URL prefix, folder) of the static files the page loads: Panel's, then Bokeh's."""
+    import bokeh
+    import panel
+    return [("/static/extensions/panel/", Path(panel.__file__).parent / "dist"),
+            ("/static/", Path(bokeh.__file__).parent / "server" / "static")]
+
+
+def nginx_config(backends, listen, run_dir=None, static=True, worker_user=None):
+    """nginx.conf text: ``listen`` ("host:port" or port) in front of ``backends`` ("host:port").
+
+    Pages go to the backend with the fewest connections (least_conn); the answer
+    sets a cookie with the backend's address, and a websocket request carrying it
+    goes to that backend (a map of the known addresses: a forged cookie reaches
+    no other host). ``run_dir``: where nginx keeps its pid, logs and temp files
+    (None: nginx's defaults, as in a container)."""
+    servers = "\n".join(f"    server {b} max_fails=2 fail_timeout=5s;" for b in backends)
+    sticky = "\n".join(f'    "~*^websocket:{b.replace(".", "[.]")}$" {b};' for b in backends)
+    paths = ""
+    if run_dir is not None:
+        paths = "\n".join(f"  {k}_temp_path {run_dir}/{k};" for k in ("client_body", "proxy", "fastcgi", "uwsgi", "scgi"))
+    statics = ""
+    if static:
+        statics = "\n".join(f"""    location {prefix} {{
+      alias {folder}/;
+      expires 1d;
+      access_log off;
+    }}""" for prefix, folder in _static_dirs())
+    proxy = """      proxy_http_version 1.1;
+      proxy_set_header Upgrade $http_upgrade;
+      proxy_set_header Connection $connection_upgrade;
+      proxy_set_header Host $http_host;
+      proxy_set_header X-Real-IP $remote_addr;
+      proxy_set_header X-Forwarded-For $proxy_add_x_forwarded_for;
+      proxy_set_header X-Forwarded-Proto $scheme;
+      proxy_buffering off;
+      proxy_read_timeout 1h;
+      add_header X-Sph1d-Replica $upstream_addr always;"""
+    head = [f"pid {run_dir}/nginx.pid;", f"error_log {run_dir}/error.log warn;"] if run_dir else []
+    if worker_user:
+        head.insert(0, f"user {worker_user};")
+    return "\n".join(head) + f"""
+worker_processes 1;
+events {{ worker_connections 4096; }}
+http {{
+  access_log off;
+  types {{ text/html html; text/css css; application/javascript js mjs; application/json json map;
+          image/png png; image/svg+xml svg; font/woff2 woff2; font/woff woff; font/ttf ttf; }}
+  default_type application/octet-stream;
+{paths}
+  map $http_upgrade $connection_upgrade {{ default upgrade; '' close; }}
+  upstream sph1d {{
+    least_conn;
+{servers}
+  }}
+  # a websocket goes to the backend named by the cookie of its page; all else to the pool
+  map "$http_upgrade:$cookie_{COOKIE}" $sph1d_backend {{
+    default sph1d;
+{sticky}
+  }}
+  server {{
+    listen {listen};
+{statics}
+    location / {{
+      proxy_pass http://$sph1d_backend;
+{proxy}
+      add_header Set-Cookie "{COOKIE}=$upstream_addr; Path=/; HttpOnly; SameSite=Lax";
+      error_page 502 504 = @pool;
+    }}
+    # the cookie's backend is gone (restarted, removed): any live one
+    location @pool {{
+      proxy_pass http://sph1d;
+{proxy}
+      add_header Set-Cookie "{COOKIE}=$upstream_addr; Path=/; HttpOnly; SameSite=Lax";
+    }}
+  }}
+}}
+"""
+
+
+def nginx_binary():
+    return shutil.which("nginx") or next((p for p in ("/usr/sbin/nginx",) if os.path.exists(p)), None)
+
+
+class Cluster:
+    """N explorer processes and the nginx in front of them, on this machine."""
+
+    def __init__(self, backends, nginx, run_dir, port):
+        self.backends, self.nginx, self.run_dir, self.port = backends, nginx, run_dir, port
+        self.url = f"http://localhost:{port}"
+
+    def backend_urls(self):
+        return [f"http://127.0.0.1:{p.port}" for p in self.backends]
+
+    def stop(self):
+        if self.nginx is not None and self.nginx.poll() is None:
+            self.nginx.send_signal(signal.SIGQUIT)  # graceful: finish the requests in flight
+            try:
+                self.nginx.wait(10)
+            except subprocess.TimeoutExpired:
+                self.nginx.kill()
+                self.nginx.wait(10)
+        for proc in self.backends:
+            stop_server(proc)
+        shutil.rmtree(self.run_dir, ignore_errors=True)
+
+
+def start_cluster(port, procs=None, address="127.0.0.1", origins=None, cpus=None, timeout=180):
+    """Start ``procs`` explorer processes (default: one per core) and nginx on ``address:port``;
+    returns the Cluster once nginx answers /liveness. ``cpus``: as start_server's."""
+    nginx = nginx_binary()
+    if nginx is None:
+        raise RuntimeError("nginx is not installed: run 'sudo apt-get install nginx' (Debian/Ubuntu)")
+    procs = procs or len(os.sched_getaffinity(0))
+    origins = origins or [f"localhost:{port}", f"127.0.0.1:{port}"]
+    ports = [free_port() for _ in range(procs)]
+    started = []
+    try:
+        # all at once: each warms its kernels and stored runs (~10 s), in parallel
+        pending = [start_server(p, cpus=cpus, origins=origins, wait=False) for p in ports]
+        for proc in pending:
+            started.append(proc)
+        for proc in pending:
+            proc.wait_ready(timeout)
+    except Exception:
+        for proc in started:
+            stop_server(proc)
+        raise
+    run_dir = tempfile.mkdtemp(prefix="sph1d-nginx-")
+    os.chmod(run_dir, 0o755)  # the workers (another user when we are root) read through it
+    conf = Path(run_dir) / "nginx.conf"
+    user = "nobody nogroup" if os.geteuid() == 0 else None
+    conf.write_text(nginx_config([f"127.0.0.1:{p}" for p in ports], f"{address}:{port}", run_dir,
+                                 worker_user=user))
+    proxy = subprocess.Popen([nginx, "-p", run_dir, "-c", str(conf), "-g", "daemon off;"],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    cluster = Cluster(started, proxy, run_dir, port)
+    deadline = time.time() + 20
+    while time.time() < deadline:
+        if proxy.poll() is not None:
+            err = proxy.stderr.read().decode(errors="replace")
+            cluster.stop()
+            raise RuntimeError(f"nginx exited: {err.strip()}")
+        try:
+            with urllib.request.urlopen(f"http://127.0.0.1:{port}/liveness", timeout=2) as r:
+                if r.status == 200:
+                    return cluster
+        except OSError:
+            time.sleep(0.2)
+    cluster.stop()
+    raise RuntimeError(f"nginx did not answer on port {port} within 20 s")
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="python -m app.cluster", description=__doc__.splitlines()[0])
+    parser.add_argument("--port", type=int, default=5006)
+    parser.add_argument("--address", default="localhost")
+    parser.add_argument("--procs", type=int, default=0, help="explorer processes (default: one per core)")
+    parser.add_argument("--origin", action="append", default=[],
+                        help="public host:port browsers use, if not address:port (repeatable)")
+    parser.add_argument("--nginx-config", action="store_true",
+                        help="print an nginx.conf for --backend addresses and exit (see deploy/)")
+    parser.add_argument("--backend", action="append", default=[], help="host:port of a replica (--nginx-config)")
+    parser.add_argument("--listen", default="80", help="what the printed config listens on (--nginx-config)")
+    args = parser.parse_args(argv)
+    if args.nginx_config:
+        if not args.backend:
+            parser.error("--nginx-config needs at least one --backend host:port")
+        print(nginx_config(args.backend, args.listen, static=False))
+        return 0
+    origins = args.origin or [f"{args.address}:{args.port}"]
+    if nginx_binary() is None:
+        print("nginx not found (sudo apt-get install nginx): serving with one process", file=sys.stderr)
+        return subprocess.call([sys.executable, "-m", "panel", "serve", *serve_args(origins),
+                                "--address", args.address, "--port", str(args.port)])
+    procs = args.procs or len(os.sched_getaffinity(0))
+    print(f"starting {procs} explorer processes (each warms up, ~10 s) and nginx ...", flush=True)
+    cluster = start_cluster(args.port, procs, address=args.address, origins=origins)
+    print(f"sph1d explorer: http://{args.address}:{args.port}/explorer  "
+          f"({procs} processes behind nginx; Ctrl-C stops)", flush=True)
+    stop = []
+    signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
+    try:
+        while not stop and cluster.nginx.poll() is None and all(p.poll() is None for p in cluster.backends):
+            time.sleep(0.5)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        cluster.stop()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,81 @@
+"""What one new visitor costs the server's event loop, phase by phase (in-process).
+
+A session's page is built on the server's event loop, one after another
+(Bokeh runs a script app's code there), so this cost, times the visitors of a
+minute, is what a class waits for. Phases, as ``panel serve`` runs them:
+- the Explorer: session state and its figures (app.state, app.live);
+- the page's layout: build_page (app.widgets);
+- Panel's get_root: the template's Bokeh models (server_doc);
+- serialising the document: what the websocket's first reply carries.
+Prints the median and the best of ``--builds`` builds, and the model count.
+Run: python benchmarks/page_build.py [--builds 15] [--profile]
+"""
+
+import argparse
+import cProfile
+import os
+import pstats
+import statistics
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+os.environ.setdefault("NUMBA_CACHE_DIR", str(ROOT / ".numba-cache"))
+
+import panel as pn  # noqa: E402
+from bokeh.document import Document  # noqa: E402
+from panel.io.state import set_curdoc  # noqa: E402
+
+from app.page import serve_page  # noqa: E402
+from app.state import Explorer  # noqa: E402
+from app.widgets import build_page  # noqa: E402
+
+PHASES = ("Explorer", "build_page", "get_root (server_doc)", "serialise (to_json)")
+
+
+def build_once():
+    """One page as a session gets it; returns (seconds per phase, model count)."""
+    doc = Document()
+    marks = [time.perf_counter()]
+    with set_curdoc(doc):
+        explorer = Explorer()
+        marks.append(time.perf_counter())
+        page = build_page(explorer)
+        marks.append(time.perf_counter())
+        serve_page(page, doc)
+        marks.append(time.perf_counter())
+        doc.to_json()
+        marks.append(time.perf_counter())
+    explorer.close()
+    return [b - a for a, b in zip(marks, marks[1:])], len(doc.models)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--builds", type=int, default=15)
+    parser.add_argument("--profile", action="store_true", help="print the 30 costliest functions of one build")
+    args = parser.parse_args()
+    pn.extension(notifications=True)
+    for _ in range(3):  # imports, caches, first-use costs
+        build_once()
+    runs = [build_once() for _ in range(args.builds)]
+    times = [r[0] for r in runs]
+    print(f"one page, {args.builds} builds after 3 warm-up builds ({runs[0][1]} Bokeh models):")
+    for k, name in enumerate(PHASES):
+        col = [t[k] for t in times]
+        print(f"  {name:24s} median {1000 * statistics.median(col):6.1f} ms   best {1000 * min(col):6.1f} ms")
+    total = [sum(t) for t in times]
+    print(f"  {'event loop, in all':24s} median {1000 * statistics.median(total):6.1f} ms   "
+          f"best {1000 * min(total):6.1f} ms   (target <= 250)")
+    if args.profile:
+        prof = cProfile.Profile()
+        prof.enable()
+        build_once()
+        prof.disable()
+        pstats.Stats(prof).sort_stats("cumulative").print_stats(30)
+
+
+if __name__ == "__main__":
+    main()
