@@ -8,7 +8,7 @@ PORT ?= 5006
 ADDRESS ?= localhost
 export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba-cache
 
-.PHONY: serve test test-fast test-panel110 chromium bench screenshot clean
+.PHONY: serve test test-fast test-panel110 chromium nginx bench screenshot clean
 
 $(STAMP): pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -16,15 +16,18 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e ".[all,test]"
 	@touch $(STAMP)
 
+# one explorer process per core behind nginx (app/cluster.py; without nginx: one process)
 serve: $(STAMP)
-	$(BIN)/panel serve app/explorer.py --address $(ADDRESS) --port $(PORT) \
-		--allow-websocket-origin $(ADDRESS):$(PORT) --liveness --warm \
-		--check-unused-sessions 1000 --unused-session-lifetime 2000
+	@bash scripts/ensure-nginx || true
+	$(BIN)/python -m app.cluster --address $(ADDRESS) --port $(PORT)
 
 chromium:
 	@bash scripts/ensure-chromium
 
-test: $(STAMP) chromium
+nginx:
+	@bash scripts/ensure-nginx
+
+test: $(STAMP) chromium nginx
 	$(BIN)/python -m pytest -q
 
 test-fast: $(STAMP)
@@ -34,7 +37,7 @@ test-fast: $(STAMP)
 # a Python 3.12+ for Panel 1.10: on PATH, or one of pyenv's (lazy: only this target looks)
 PY312 ?= $(firstword $(foreach p,python3.13 python3.12 $(wildcard $(HOME)/.pyenv/versions/3.1[2-9]*/bin/python3),\
   $(shell $(p) -c 'import sys; assert sys.version_info >= (3, 12)' 2>/dev/null && echo $(p))))
-test-panel110: chromium
+test-panel110: chromium nginx
 	@test -n "$(PY312)" || { echo "no Python 3.12+ found: install one, or pass PY312=/path/to/python3.12"; exit 2; }
 	@test -x .venv312/bin/python || $(PY312) -m venv .venv312
 	.venv312/bin/python -m pip install --quiet --upgrade pip

@@ -61,6 +61,7 @@ def start_server(port, extra=(), timeout=120, cpus=None, origins=None, wait=True
     nobody reads fills up (64 KiB) and then blocks the server."""
     env = dict(os.environ)
     env.setdefault("NUMBA_CACHE_DIR", str(ROOT / ".numba-cache"))
+    env.setdefault("PYTHONMALLOC", "malloc")  # memory of closed pages can go back to the OS (app.page)
     origins = origins or [f"localhost:{port}", f"127.0.0.1:{port}"]
     cmd = [sys.executable, "-m", "panel", "serve", *serve_args(origins), "--port", str(port),
            "--address", "127.0.0.1", *extra]

@@ -16,7 +16,7 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 import solver  # noqa: E402
 from app.state import Explorer  # noqa: E402
-from app.page import serve_page  # noqa: E402
+from app.page import serve_page, tune_gc  # noqa: E402
 from app.shared import SHARED  # noqa: E402
 from app.widgets import build_page  # noqa: E402
 
@@ -26,6 +26,7 @@ pn.config.throttled = True
 if not pn.state.cache.get("sph1d-warm"):
     solver.warm_up()
     SHARED.warm()  # the presets' and lessons' runs, computed once for every visitor
+    tune_gc()
     pn.state.cache["sph1d-warm"] = True
 
 explorer = Explorer()

@@ -29,6 +29,7 @@ from solver.materials import MATERIALS as _LIBRARY
 from solver.simulate import body_names
 
 from . import panel_writes, plots, query
+from .page import release_memory_soon
 from .bodies import BODIES
 from .lessons import LESSONS
 from .live import LiveFigures
@@ -282,6 +283,12 @@ class Explorer(param.Parameterized):
             self._doc.add_timeout_callback(self.start, 0)
             pn.state.onload(self._on_ready)
 
+    def _page_left(self):
+        """True once the browser that showed the page has closed its websocket."""
+        ctx = self._doc.session_context if self._doc is not None else None
+        session = getattr(ctx, "session", None)
+        return session is not None and session.connection_count == 0
+
     def _on_ready(self):
         """The browser shows the page: from now on ticks draw, and playback's clock runs."""
         if self._closed or self._periodic is not None:
@@ -351,6 +358,11 @@ class Explorer(param.Parameterized):
         With many sessions the ticks share the server's event loop: each session
         then updates its page less often (every TICK_MS, at least LOOP_SHARE_MS per
         open session), so the loop keeps time for pages, widgets and /liveness."""
+        if self._page_left():
+            # the browser has gone: its runs stop now; Bokeh destroys the session
+            # SESSION_LIFETIME_MS later (app.devserver), which a crowd's late sockets need
+            self.close()
+            return
         now = time.perf_counter()
         if self._last_tick is not None and now - self._last_tick < LOOP_SHARE_MS * len(_OPEN) / 1000:
             return
@@ -640,3 +652,4 @@ class Explorer(param.Parameterized):
         # the document drops its callbacks itself; removing one here, while it
         # iterates them, fails with "Set changed size during iteration"
         self.close(remove_callback=False)
+        release_memory_soon()

@@ -39,7 +39,8 @@ class Visit:
     doc_at: float | None = None  # the whole document arrived over the websocket
     models: int = 0
     titles: list = field(default_factory=list)
-    upstream: str | None = None  # the proxy's X-Sph1d-Replica header: which process served it
+    upstream: str | None = None  # the proxy's X-Sph1d-Replica header: which process served the page
+    ws_upstream: str | None = None  # ... and which one took its websocket
     error: str | None = None
     socket: object = None  # kept open until close(): a visitor stays on the page
 
@@ -48,6 +49,7 @@ class Visit:
         return None if self.doc_at is None else self.doc_at - self.started
 
     def close(self):
+        """Leave the page (call it on the event loop the visit ran on)."""
         if self.socket is not None:
             self.socket.close()
             self.socket = None
@@ -73,6 +75,7 @@ async def _pull_document(ws_url, token, visit, cookie=None, timeout=60.0):
     request = HTTPRequest(ws_url, headers={"Cookie": cookie} if cookie else None, request_timeout=timeout,
                           connect_timeout=timeout)
     sock = await websocket_connect(request, subprotocols=["bokeh", token], max_message_size=200 * 2**20)
+    visit.ws_upstream = sock.headers.get("X-Sph1d-Replica")
     conn = WebSocketClientConnectionWrapper(sock)
     protocol = Protocol()
     receiver = Receiver(protocol)

@@ -8,7 +8,9 @@ minute, is what a class waits for. Phases, as ``panel serve`` runs them:
 - Panel's get_root: the template's Bokeh models (server_doc);
 - serialising the document: what the websocket's first reply carries.
 Prints the median and the best of ``--builds`` builds, and the model count.
-Run: python benchmarks/page_build.py [--builds 15] [--profile]
+``--open N`` keeps N pages alive meanwhile (a server's open sessions), and the
+server's GC setting (app.page.tune_gc) applies unless ``--default-gc``.
+Run: python benchmarks/page_build.py [--builds 15] [--open 0] [--default-gc] [--profile]
 """
 
 import argparse
@@ -28,14 +30,17 @@ import panel as pn  # noqa: E402
 from bokeh.document import Document  # noqa: E402
 from panel.io.state import set_curdoc  # noqa: E402
 
-from app.page import serve_page  # noqa: E402
+from app.page import serve_page, tune_gc  # noqa: E402
 from app.state import Explorer  # noqa: E402
 from app.widgets import build_page  # noqa: E402
 
 PHASES = ("Explorer", "build_page", "get_root (server_doc)", "serialise (to_json)")
 
 
-def build_once():
+OPEN = []  # the pages kept alive (--open)
+
+
+def build_once(keep=False):
     """One page as a session gets it; returns (seconds per phase, model count)."""
     doc = Document()
     marks = [time.perf_counter()]
@@ -48,21 +53,32 @@ def build_once():
         marks.append(time.perf_counter())
         doc.to_json()
         marks.append(time.perf_counter())
-    explorer.close()
+    if keep:
+        OPEN.append((doc, explorer, page))
+    else:
+        explorer.close()
     return [b - a for a, b in zip(marks, marks[1:])], len(doc.models)
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--builds", type=int, default=15)
+    parser.add_argument("--open", type=int, default=0, help="pages kept open while measuring")
+    parser.add_argument("--default-gc", action="store_true", help="Python's GC settings, not the server's")
     parser.add_argument("--profile", action="store_true", help="print the 30 costliest functions of one build")
     args = parser.parse_args()
     pn.extension(notifications=True)
     for _ in range(3):  # imports, caches, first-use costs
         build_once()
+    if not args.default_gc:
+        tune_gc()
+    for _ in range(args.open):
+        build_once(keep=True)
     runs = [build_once() for _ in range(args.builds)]
     times = [r[0] for r in runs]
-    print(f"one page, {args.builds} builds after 3 warm-up builds ({runs[0][1]} Bokeh models):")
+    gc_text = "default GC" if args.default_gc else "the server's GC settings"
+    print(f"one page, {args.builds} builds after 3 warm-up builds, {args.open} pages open, {gc_text} "
+          f"({runs[0][1]} Bokeh models):")
     for k, name in enumerate(PHASES):
         col = [t[k] for t in times]
         print(f"  {name:24s} median {1000 * statistics.median(col):6.1f} ms   best {1000 * min(col):6.1f} ms")

@@ -9,10 +9,12 @@ import pytest
 from pagejs import SET_SLIDER, SLIDER, assert_clean, at_end, open_page, profile, status, wait_for
 
 import solver
+from app.devserver import SESSION_LIFETIME_MS
 
 pytestmark = pytest.mark.browser
 
 SESSIONS = 10
+LIFE = SESSION_LIFETIME_MS / 1000
 
 
 def _warm_session(context, guarded, served):
@@ -69,8 +71,9 @@ def test_ten_concurrent_sessions_each_see_only_their_own_runs(context, guarded, 
     with_sessions, solvers = served.threads(), served.solver_threads()
     for page in pages:
         page.close()
-    left = served.settle_solver_threads(0)
-    after = served.settle_threads(baseline, timeout=5)
+    # a closed page's session is destroyed SESSION_LIFETIME_MS after its socket closed
+    left = served.settle_solver_threads(0, timeout=LIFE + 20)
+    after = served.settle_threads(baseline, timeout=10)
     print(f"threads: {baseline} before, {with_sessions} with {SESSIONS} sessions ({solvers} of them "
           f"solver threads), {after} after they closed ({left} solver threads)")
     assert solvers >= SESSIONS  # the count sees them: at least one worker per session
@@ -111,7 +114,7 @@ def test_a_session_closed_mid_run_leaves_nothing_running(context, guarded, serve
     wait_for(page, lambda: "running: t = " in status(page), timeout=60, step=0.05)
     assert served.threads() > baseline
     page.close()
-    after = served.settle_threads(baseline, timeout=15)
+    after = served.settle_threads(baseline, timeout=LIFE + 20)
     assert after == baseline
     cpu0 = served.cpu_seconds()
     time.sleep(1.0)

@@ -1,0 +1,189 @@
+"""A whole class at once, against the real served app as `make serve` runs it:
+Debian's nginx in front of one explorer process per core (app.cluster), with
+real HTTP + websocket clients (app.visitors) and real chromium pages.
+
+Times are printed (the README's load table comes from benchmarks/room.py);
+what is asserted is that every visitor is served, whole, by the process that
+built its page, and that the server gives its threads and memory back."""
+
+import asyncio
+import dataclasses
+import threading
+import time
+
+import numpy as np
+import pytest
+from pagejs import assert_clean, at_end, open_page, profile, status, wait_for
+
+import solver
+from app import visitors
+from app.cluster import start_cluster
+from app.devserver import free_port
+from conftest import Served
+from liveness import LivenessProbe
+
+pytestmark = pytest.mark.browser  # needs nginx and chromium; `make test` installs both
+
+FIGURES = {"density ρ", "pressure p", "velocity u", "gauge velocities u(t)",
+           "p-u plane: Hugoniot loci and impedance matches"}
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    c = start_cluster(free_port(), procs=2)
+    c.served = [Served(p, p.port) for p in c.backends]
+    yield c
+    c.stop()
+
+
+def _run(scenario):
+    """asyncio.run(scenario()) on a thread of its own (pytest-playwright's sync API keeps
+    an event loop running on the main thread once a browser test ran)."""
+    out = {}
+
+    def target():
+        try:
+            out["value"] = asyncio.run(scenario())
+        except BaseException as exc:  # re-raised in the test's thread
+            out["error"] = exc
+
+    t = threading.Thread(target=target)
+    t.start()
+    t.join()
+    if "error" in out:
+        raise out["error"]
+    return out["value"]
+
+
+def _crowd(url, n, within, hold=None):
+    """Run a crowd on its own event loop; ``hold(visits)`` runs while all pages are
+    open (their websockets connected), then every visitor leaves."""
+    async def scenario():
+        vs = await visitors.crowd(url, n, within)
+        try:
+            if hold is not None:
+                await asyncio.get_running_loop().run_in_executor(None, hold, vs)
+        finally:
+            for v in vs:
+                v.close()
+            await asyncio.sleep(0.2)  # the close frames go out
+        return vs
+    return _run(scenario)
+
+
+def _one(how, url):
+    """One visitor who comes, gets the page and leaves."""
+    async def scenario():
+        v = await how(url)
+        v.close()
+        await asyncio.sleep(0.1)
+        return v
+    return _run(scenario)
+
+
+def _whole(v, reference):
+    return v.error is None and v.models == reference.models and FIGURES <= set(v.titles)
+
+
+def _report(name, visits, probe=None):
+    s = visitors.summary(visits)
+    text = (f"{name}: {s['ok']} served, {s['failed']} failed; page median {s.get('median', 0):.2f} s, "
+            f"p95 {s.get('p95', 0):.2f} s, max {s.get('max', 0):.2f} s")
+    if probe is not None and probe.times:
+        t = 1000 * np.array(probe.times)
+        text += (f"; /liveness {t.size} probes, median {np.median(t):.0f} ms, p95 {np.percentile(t, 95):.0f} ms, "
+                 f"max {t.max():.0f} ms")
+    print(text)
+    return s
+
+
+def test_a_page_and_its_websocket_reach_the_process_that_built_it(cluster):
+    visits = _crowd(cluster.url, 8, 2.0)
+    assert [v.error for v in visits] == [None] * 8
+    backends = {f"127.0.0.1:{p.port}" for p in cluster.backends}
+    for v in visits:
+        assert v.upstream in backends and v.ws_upstream == v.upstream
+    assert {v.upstream for v in visits} == backends  # least connections used both processes
+    # without the cookie nginx balances the websocket like any request: the process it
+    # reaches builds that session from its token (Bokeh), so a lost cookie costs time, not the page
+    lost = _one(visitors.pull, cluster.url)
+    assert lost.error is None and FIGURES <= set(lost.titles)
+
+
+def test_a_room_of_30_within_3_s_each_gets_the_whole_page(cluster):
+    first = _one(visitors.visit, cluster.url)  # the page one visitor gets
+    assert first.error is None and FIGURES <= set(first.titles) and first.models > 300
+    probe = LivenessProbe(cluster.url)
+    probe.start()
+    visits = _crowd(cluster.url, 30, 3.0)
+    probe.stop()
+    _report("30 visitors within 3 s (nginx, 2 processes)", visits, probe)
+    assert [v for v in visits if not _whole(v, first)] == []
+    # /liveness always answered, through the proxy, while the class arrived
+    assert probe.failures == [] and len(probe.times) > 10
+
+
+def test_six_browsers_play_their_own_runs_to_the_end_amid_the_room(cluster, context, guarded):
+    alphas = [round(0.1 + 0.1 * k, 2) for k in range(6)]
+    done = threading.Event()
+    room = {}
+
+    def others():  # 24 visitors arrive while the browsers open; they stay until the browsers are done
+        room["visits"] = _crowd(cluster.url, 24, 3.0, hold=lambda vs: done.wait(180))
+
+    crowd = threading.Thread(target=others)
+    crowd.start()
+    try:
+        pages = []
+        for a in alphas:
+            page = guarded(context.new_page())
+            open_page(page, f"{cluster.url}/explorer?preset=test-case&alpha_rho={a}")
+            pages.append(page)
+        for page in pages:
+            wait_for(page, lambda: "done" in status(page) and at_end(page, "t = 0.2000"), timeout=120)
+    finally:
+        done.set()
+        crowd.join(200)
+    assert [v.error for v in room["visits"]] == [None] * 24
+    for a, page in zip(alphas, pages):
+        cfg = dataclasses.replace(solver.load_case("test-case"), alpha_rho=a)
+        final = solver.simulate(cfg, keep_frames=False).final
+        shown = profile(page)
+        assert len(shown["x"]) == cfg.n_particles
+        np.testing.assert_allclose(shown["p"], final.p, rtol=1e-9, atol=1e-12)  # its own run, to the end
+        assert_clean(page)
+        page.close()
+
+
+def test_100_visitors_over_60_s_are_served_and_the_server_gives_back_threads_and_memory(cluster):
+    served = cluster.served
+    _crowd(cluster.url, 4, 0.5)  # pools and caches of a first few sessions exist
+    for s in served:
+        s.settle_solver_threads(0, timeout=30)
+    threads = [s.steady_threads() for s in served]
+    before = [s.rss_mb() for s in served]
+    held = {}
+
+    def measure(vs):
+        held["rss"] = [s.rss_mb() for s in served]
+        held["threads"] = [s.threads() for s in served]
+
+    visits = _crowd(cluster.url, 100, 60.0, hold=measure)
+    _report("100 visitors over 60 s", visits)
+    assert [v.error for v in visits if v.error] == []
+    per_session = (sum(held["rss"]) - sum(before)) / 100
+    print(f"resident memory: {sum(before):.0f} MB before, {sum(held['rss']):.0f} MB with 100 pages open "
+          f"({per_session:.1f} MB per open page), threads {threads} -> {held['threads']}")
+    # closed sessions are destroyed 15 s after their socket closed (app.devserver), and
+    # the memory goes back 5 s after the last one (app.page.release_memory_soon)
+    after_threads = [s.settle_threads(t, timeout=45) for s, t in zip(served, threads)]
+    end = time.time() + 60
+    after = [s.rss_mb() for s in served]
+    while time.time() < end and any(a - b >= 50 for a, b in zip(after, before)):
+        time.sleep(1.0)
+        after = [s.rss_mb() for s in served]
+    print(f"after they left: resident memory {[round(a) for a in after]} MB (before {[round(b) for b in before]}), "
+          f"threads {after_threads} (before {threads})")
+    assert after_threads == threads
+    for a, b in zip(after, before):
+        assert a - b < 50
