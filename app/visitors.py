@@ -17,6 +17,7 @@ one asyncio loop (tornado's clients), so 100 visitors cost one thread.
 
 import asyncio
 import re
+import threading
 import time
 from dataclasses import dataclass, field
 
@@ -152,3 +153,50 @@ def summary(visits):
     return {"ok": int(ok.size), "failed": len(failed), "median": float(np.median(ok)),
             "p95": float(np.percentile(ok, 95)), "max": float(ok.max()), "errors": failed[:3]}
 
+
+
+def run_crowd(base_url, n, within, hold=None, how=visit):
+    """``crowd`` from synchronous code, on an event loop and thread of its own (a
+    caller's thread may have a loop running, as pytest-playwright's sync API keeps
+    one). ``hold(visits)`` runs (in a worker thread) while every page is open; then
+    every visitor leaves. Returns the Visits."""
+    async def scenario():
+        vs = await crowd(base_url, n, within, how=how)
+        try:
+            if hold is not None:
+                await asyncio.get_running_loop().run_in_executor(None, hold, vs)
+        finally:
+            for v in vs:
+                v.close()
+            await asyncio.sleep(0.2)  # the close frames go out
+        return vs
+
+    out = {}
+
+    def target():
+        try:
+            out["value"] = asyncio.run(scenario())
+        except BaseException as exc:  # re-raised in the caller's thread
+            out["error"] = exc
+
+    t = threading.Thread(target=target, name="sph1d-visitors")
+    t.start()
+    t.join()
+    if "error" in out:
+        raise out["error"]
+    return out["value"]
+
+
+def describe(name, visits, liveness=None):
+    """One line: served, failed, page median/p95/max, and /liveness times (s) if given."""
+    import numpy as np
+    s = summary(visits)
+    line = (f"{name}: {s['ok']} served, {s['failed']} failed; page median {s.get('median', 0):.2f} s, "
+            f"p95 {s.get('p95', 0):.2f} s, max {s.get('max', 0):.2f} s")
+    if liveness:
+        t = 1000 * np.asarray(liveness)
+        line += (f"; /liveness {t.size} probes, median {np.median(t):.0f} ms, p95 {np.percentile(t, 95):.0f} ms, "
+                 f"max {t.max():.0f} ms")
+    if s["errors"]:
+        line += f"; errors: {s['errors']}"
+    return line

@@ -212,8 +212,8 @@ def playback(explorer, template):
                      "press")
     tips = pn.widgets.TooltipIcon(value="Play or pause (space), step one frame (← →), restart, choose the "
                                         "speed; drag the time slider to see any computed frame.")
-    bar = wrapping_row(play, back, fwd, again, speeds, scrub, shown, progress, helper, tips, keys,
-                       css=":host { align-items: center; }")
+    bar = pn.FlexBox(play, back, fwd, again, speeds, scrub, shown, progress, helper, tips, keys,
+                     flex_wrap="wrap", align_items="center", sizing_mode="stretch_width")
     return pn.Column(bar, status, sizing_mode="stretch_width")
 
 
@@ -240,13 +240,6 @@ PHONE_CSS = """
 """
 
 
-def wrapping_row(*objects, css="", **kw):
-    """A row whose items wrap onto the next line when the page is narrow: a plain
-    Row with CSS flex-wrap (Panel 1.9's FlexBox is a ReactiveHTML model, 4x the
-    build cost of a Row)."""
-    return pn.Row(*objects, sizing_mode="stretch_width", stylesheets=[":host { flex-wrap: wrap; } " + css], **kw)
-
-
 def build_page(explorer):
     """The page of one session's Explorer."""
     live = explorer.live
@@ -255,9 +248,9 @@ def build_page(explorer):
         title="sph1d · shock waves in layered materials", sidebar_width=SIDEBAR_WIDTH, theme_toggle=True,
         header_background="#1f3a5f", accent_base_color="#1f77b4", main_layout=None,
         modal=[pn.pane.Markdown(HELP)], raw_css=[PHONE_CSS], font=SYSTEM_FONT, font_url="")
-    grid = wrapping_row(*(cell(figs[q]) for q in ("rho", "p", "u")), cell(live.gauge_figure),
-                        css_classes=["sph1d-profiles"])
-    extra = wrapping_row(cell(live.pu_figure), live.twin_pane)
+    grid = pn.FlexBox(*(cell(figs[q]) for q in ("rho", "p", "u")), cell(live.gauge_figure), flex_wrap="wrap",
+                      sizing_mode="stretch_width", css_classes=["sph1d-profiles"])
+    extra = pn.FlexBox(cell(live.pu_figure), live.twin_pane, flex_wrap="wrap", sizing_mode="stretch_width")
     template.main.append(pn.Column(playback(explorer, template), *_notices(explorer), grid, extra,
                                    _tabs(explorer), sizing_mode="stretch_width"))
     template.sidebar.append(controls(explorer))

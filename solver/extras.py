@@ -16,7 +16,7 @@ import importlib.util
 EXTRAS = {
     "study": ("dask", "distributed", "xarray", "netCDF4", "zarr"),
     "figures": ("matplotlib",),
-    "app": ("panel", "holoviews", "bokeh", "param", "dask", "distributed", "xarray"),
+    "app": ("panel", "bokeh", "param", "dask", "distributed", "xarray"),
 }
 
 

@@ -83,9 +83,14 @@ def test_study_tab_fills_the_map_and_a_click_loads_the_cell(page, server):
     x, y = page.evaluate(MAP_POINT, [0.68, 5.2])  # cell rho0 = 0.68, Ca = 5.2 of the 6 x 6 grid
     page.mouse.click(x, y)
     wait_for(page, lambda: "rho0_layer2=0.68" in page.url and "ca_layer2=5.2" in page.url)
-    # the four bodies' sliders, projectile first: only the middle layer's moved (the
-    # sliders' update may arrive a little after the URL's)
-    wait_for(page, lambda: page.evaluate(SLIDERS, "density rho0") == pytest.approx([1.0, 1.0, 0.68, 1.0]),
+    # the four bodies' sliders: only the middle layer's moved (the sliders' update may
+    # arrive a little after the URL's). A collapsed card's controls
+    # are built when it is first opened (app.widgets.lazy_card): open them
+    for title in ("Projectile", "Target layer 1", "Target layer 3"):
+        page.locator(".card-header", has_text=title).first.click()
+    # (their models join the page's list last, so the values are compared as a set;
+    # the URL says which layer has 0.68 and 5.2)
+    wait_for(page, lambda: sorted(page.evaluate(SLIDERS, "density rho0")) == pytest.approx([0.68, 1.0, 1.0, 1.0]),
              timeout=10)
-    assert page.evaluate(SLIDERS, "Cauchy number Ca") == pytest.approx([3.7, 3.7, 5.2, 3.7])
+    assert sorted(page.evaluate(SLIDERS, "Cauchy number Ca")) == pytest.approx([3.7, 3.7, 3.7, 5.2])
     assert_clean(page)

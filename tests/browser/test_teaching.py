@@ -85,9 +85,9 @@ def test_space_plays_and_the_arrows_step_one_frame(page, server):
 def test_a_lesson_step_opens_from_its_url_and_next_moves_on(page, server):
     open_page(page, f"{server}/explorer?lesson=2")
     wait_for(page, lambda: page.locator(".sph1d-lesson-main", has_text="A soft middle layer").count() > 0)
-    # the step's settings: its preset and end time, and a run of those
-    wait_for(page, lambda: page.evaluate(SLIDER, "end time") == pytest.approx(0.45))
-    assert page.evaluate(SLIDER, "case (paper presets)") == "al-glass-al"
+    # the step's settings: its preset, and a run to its end time 0.45 (the end time's
+    # slider is in the collapsed Advanced card, built when that is opened)
+    wait_for(page, lambda: page.evaluate(SLIDER, "case (paper presets)") == "al-glass-al")
     wait_for(page, lambda: at_end(page, "t = 0.4500"), timeout=60)
     assert set(profile(page)["material"]) == {"aluminium", "glass_epoxy"}
     page.get_by_role("button", name="next ▶").click()

@@ -6,7 +6,6 @@ Times are printed (the README's load table comes from benchmarks/room.py);
 what is asserted is that every visitor is served, whole, by the process that
 built its page, and that the server gives its threads and memory back."""
 
-import asyncio
 import dataclasses
 import threading
 import time
@@ -36,49 +35,13 @@ def cluster():
     c.stop()
 
 
-def _run(scenario):
-    """asyncio.run(scenario()) on a thread of its own (pytest-playwright's sync API keeps
-    an event loop running on the main thread once a browser test ran)."""
-    out = {}
-
-    def target():
-        try:
-            out["value"] = asyncio.run(scenario())
-        except BaseException as exc:  # re-raised in the test's thread
-            out["error"] = exc
-
-    t = threading.Thread(target=target)
-    t.start()
-    t.join()
-    if "error" in out:
-        raise out["error"]
-    return out["value"]
-
-
 def _crowd(url, n, within, hold=None):
-    """Run a crowd on its own event loop; ``hold(visits)`` runs while all pages are
-    open (their websockets connected), then every visitor leaves."""
-    async def scenario():
-        vs = await visitors.crowd(url, n, within)
-        try:
-            if hold is not None:
-                await asyncio.get_running_loop().run_in_executor(None, hold, vs)
-        finally:
-            for v in vs:
-                v.close()
-            await asyncio.sleep(0.2)  # the close frames go out
-        return vs
-    return _run(scenario)
+    return visitors.run_crowd(url, n, within, hold=hold)
 
 
 def _one(how, url):
     """One visitor who comes, gets the page and leaves."""
-    async def scenario():
-        v = await how(url)
-        v.close()
-        await asyncio.sleep(0.1)
-        return v
-    return _run(scenario)
+    return visitors.run_crowd(url, 1, 0.0, how=how)[0]
 
 
 def _whole(v, reference):
@@ -86,15 +49,7 @@ def _whole(v, reference):
 
 
 def _report(name, visits, probe=None):
-    s = visitors.summary(visits)
-    text = (f"{name}: {s['ok']} served, {s['failed']} failed; page median {s.get('median', 0):.2f} s, "
-            f"p95 {s.get('p95', 0):.2f} s, max {s.get('max', 0):.2f} s")
-    if probe is not None and probe.times:
-        t = 1000 * np.array(probe.times)
-        text += (f"; /liveness {t.size} probes, median {np.median(t):.0f} ms, p95 {np.percentile(t, 95):.0f} ms, "
-                 f"max {t.max():.0f} ms")
-    print(text)
-    return s
+    print(visitors.describe(name, visits, probe.times if probe is not None else None))
 
 
 def test_a_page_and_its_websocket_reach_the_process_that_built_it(cluster):

@@ -1,0 +1,118 @@
+"""A class opening the explorer's link, against the server as `make serve` runs it.
+
+Starts app.cluster (nginx in front of one explorer process per core) on this
+machine and prints:
+- one visitor in chromium: navigation -> first frame in the page, and the
+  frames per second reaching the page in the 4 s after it (the first playback);
+- a room: 30 visitors within 3 s (app.visitors: the page, then its websocket
+  and the whole document, as a browser does on the server), /liveness meanwhile;
+- arrivals: 100 visitors over 60 s, the memory per open page, and the memory
+  and threads once they have left.
+``--procs N`` sets the processes (default: one per core), ``--single`` serves one
+process without the proxy instead, ``--skip-arrivals`` leaves out the 60 s part.
+Run: python benchmarks/room.py [--procs 2] [--single] [--skip-arrivals]
+"""
+
+import argparse
+import os
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "server"))
+
+from app import visitors  # noqa: E402
+from app.cluster import start_cluster  # noqa: E402
+from app.devserver import free_port, start_server, stop_server  # noqa: E402
+from liveness import LivenessProbe  # noqa: E402
+
+FIRST_FRAME = """() => { if (!(window.Bokeh && Bokeh.documents.length)) return false;
+  const src = Array.from(Bokeh.documents[0].all_models).find(m => m.type === 'ColumnDataSource'
+      && 'p' in m.data && 'material' in m.data);
+  if (!src || !src.data.p.length) return false;
+  window.__frames = [performance.now()];
+  src.change.connect(() => window.__frames.push(performance.now()));
+  return true; }"""
+
+
+def rss_mb(pid):
+    with open(f"/proc/{pid}/status") as f:
+        return next(int(line.split()[1]) / 1024 for line in f if line.startswith("VmRSS:"))
+
+
+def threads(pid):
+    return len(os.listdir(f"/proc/{pid}/task"))
+
+
+def one_browser(url):
+    from playwright.sync_api import sync_playwright
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path="/usr/bin/chromium",
+                                    args=["--no-sandbox", "--disable-gpu", "--disable-background-networking"])
+        results = []
+        for _ in range(3):
+            page = browser.new_page(viewport={"width": 1280, "height": 720})
+            page.route("**/*", lambda r: r.continue_() if "127.0.0.1" in r.request.url
+                       or "localhost" in r.request.url else r.abort())
+            page.goto(f"{url}/explorer", wait_until="commit")
+            page.wait_for_function(FIRST_FRAME, polling="raf", timeout=60000)
+            first = page.evaluate("() => window.__frames[0]")  # ms since navigation started
+            page.wait_for_timeout(4000)
+            frames = page.evaluate(f"() => window.__frames.filter(t => t <= {first} + 4000).length - 1")
+            results.append((first, frames / 4.0))
+            page.close()
+        browser.close()
+    for k, (first, fps) in enumerate(results):
+        print(f"  visit {k + 1}: navigation -> first frame {first:6.0f} ms; first playback {fps:5.1f} frames/s "
+              f"(targets: <= 1000 ms, >= 20/s)")
+
+
+def report(name, vs, probe=None):
+    print("  " + visitors.describe(name, vs, probe.times if probe is not None else None))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--procs", type=int, default=0)
+    parser.add_argument("--single", action="store_true", help="one process, no proxy")
+    parser.add_argument("--skip-arrivals", action="store_true")
+    args = parser.parse_args()
+    port = free_port()
+    t0 = time.perf_counter()
+    if args.single:
+        proc = start_server(port)
+        url, pids, stop, how = f"http://localhost:{port}", [proc.pid], lambda: stop_server(proc), "one process"
+    else:
+        c = start_cluster(port, args.procs or None)
+        url, pids, stop = c.url, [p.pid for p in c.backends], c.stop
+        how = f"{len(pids)} processes behind nginx"
+    print(f"sph1d explorer, {how}, warmed in {time.perf_counter() - t0:.1f} s; {os.cpu_count()} CPUs")
+    try:
+        print("one visitor, chromium 1280x720:")
+        one_browser(url)
+        visitors.run_crowd(url, 4, 0.5)
+        probe = LivenessProbe(url)
+        probe.start()
+        room = visitors.run_crowd(url, 30, 3.0)
+        probe.stop()
+        report("30 visitors within 3 s", room, probe)
+        if not args.skip_arrivals:
+            time.sleep(20)  # the room's sessions are destroyed
+            before = [rss_mb(p) for p in pids]
+            th = [threads(p) for p in pids]
+            held = {}
+            arrivals = visitors.run_crowd(url, 100, 60.0, hold=lambda vs: held.update(rss=[rss_mb(p) for p in pids]))
+            report("100 visitors over 60 s", arrivals)
+            print(f"  memory: {sum(before):.0f} MB before, {sum(held['rss']):.0f} MB with 100 pages open "
+                  f"({(sum(held['rss']) - sum(before)) / 100:.1f} MB per open page)")
+            time.sleep(25)  # destroyed 15 s after their sockets closed, memory released 5 s later
+            after = [rss_mb(p) for p in pids]
+            print(f"  after they left: {sum(after):.0f} MB ({sum(after) - sum(before):+.0f} MB), threads "
+                  f"{[threads(p) for p in pids]} (before {th})")
+    finally:
+        stop()
+
+
+if __name__ == "__main__":
+    main()
