@@ -44,6 +44,18 @@ def _static_dirs():
             ("/static/", Path(bokeh.__file__).parent / "server" / "static")]
 
 
+def _world_readable(folder):
+    """Whether any user can read ``folder``: every folder above it lets others through.
+    nginx's workers run as another user than its master when that is root (nobody);
+    a virtual environment under a private folder (mktemp -d: 0700) is not theirs to read."""
+    path = Path(folder).resolve()
+    for p in [path, *path.parents]:
+        mode = p.stat().st_mode
+        if not mode & 0o001 or (p == path and not mode & 0o004):
+            return False
+    return True
+
+
 def nginx_config(backends, listen, run_dir=None, static=True, worker_user=None, tls=None, comment=""):
     """nginx.conf text: ``listen`` ("host:port" or port) in front of ``backends`` ("host:port").
 
@@ -60,7 +72,7 @@ def nginx_config(backends, listen, run_dir=None, static=True, worker_user=None, 
     if run_dir is not None:
         paths = "\n".join(f"  {k}_temp_path {run_dir}/{k};" for k in ("client_body", "proxy", "fastcgi", "uwsgi", "scgi"))
     statics = ""
-    if static:
+    if static and all(_world_readable(folder) for _, folder in _static_dirs()):
         statics = "\n".join(f"""    location {prefix} {{
       alias {folder}/;
       expires 1d;

@@ -109,8 +109,9 @@ def test_a_session_closed_mid_run_leaves_nothing_running(context, guarded, serve
     _warm_session(context, guarded, served)
     baseline = served.steady_threads()
     page = guarded(context.new_page())
-    # ~5 s of solver work: 2,200 particles, 37,500 steps
-    open_page(page, f"{served.url}/explorer?preset=al-glass-al&n_per_length=2000&dt=2e-05")
+    # ~20 s of solver work: 4,400 particles, 75,000 steps (the run starts with the session,
+    # while the browser loads the page, so it must outlast the page load)
+    open_page(page, f"{served.url}/explorer?preset=al-glass-al&n_per_length=4000&dt=1e-05")
     wait_for(page, lambda: "running: t = " in status(page), timeout=60, step=0.05)
     assert served.threads() > baseline
     page.close()

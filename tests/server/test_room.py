@@ -92,7 +92,13 @@ def test_six_browsers_play_their_own_runs_to_the_end_amid_the_room(cluster, cont
         pages = []
         for a in alphas:
             page = guarded(context.new_page())
-            open_page(page, f"{cluster.url}/explorer?preset=test-case&alpha_rho={a}")
+            try:
+                open_page(page, f"{cluster.url}/explorer?preset=test-case&alpha_rho={a}")
+            except Exception:
+                state = page.evaluate("() => [typeof Bokeh, window.Bokeh ? Bokeh.documents.length : -1, "
+                                      "document.title, document.body ? document.body.innerText.slice(0, 300) : '']")
+                raise AssertionError(f"page {len(pages) + 1} did not become idle: {state}; errors {page.errors}; "
+                                     f"cookies {context.cookies()}")
             pages.append(page)
         for page in pages:
             wait_for(page, lambda: "done" in status(page) and at_end(page, "t = 0.2000"), timeout=120)
