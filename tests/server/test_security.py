@@ -33,23 +33,32 @@ def test_the_websocket_refuses_other_origins(served):
 
 
 def test_make_serve_binds_localhost_unless_told():
+    from app.cluster import main, public_origins
     make = (ROOT / "Makefile").read_text()
     assert re.search(r"^ADDRESS \?= localhost$", make, re.M)
     serve = make.split("\nserve:", 1)[1].split("\n\n", 1)[0]
-    assert "--address $(ADDRESS)" in serve and "--allow-websocket-origin $(ADDRESS):$(PORT)" in serve
+    assert "app.cluster --address $(ADDRESS) --port $(PORT)" in serve
+    assert public_origins("localhost", 5006) == ["localhost:5006"]  # what app.cluster allows unless told
+    assert "public_origins(args.address, args.port)" in __import__("inspect").getsource(main)
 
 
 def test_nothing_from_the_browser_is_evaluated_or_opened():
     """The app never calls eval/exec/compile/__import__ or open(); the URL parser maps
     known names to typed parameters (tests/solver/test_fuzz.py fuzzes it)."""
     # app/devserver.py starts `panel serve` for the tests and benchmarks (it reads the
-    # server's log file); the served app never imports it
-    served_app = [p for p in sorted((ROOT / "app").glob("*.py")) if p.name != "devserver.py"]
+    # server's log file), app/cluster.py starts the processes and nginx of `make serve`,
+    # app/visitors.py is the load tests' client: the served app never imports them
+    tools = ("devserver.py", "cluster.py", "visitors.py")
+    served_app = [p for p in sorted((ROOT / "app").glob("*.py")) if p.name not in tools]
     for path in served_app:
-        text = path.read_text()
-        calls = {n.func.id for n in ast.walk(ast.parse(text)) if isinstance(n, ast.Call) and isinstance(n.func, ast.Name)}
+        tree = ast.parse(path.read_text())
+        calls = {n.func.id for n in ast.walk(tree) if isinstance(n, ast.Call) and isinstance(n.func, ast.Name)}
         assert not calls & {"eval", "exec", "compile", "__import__", "open"}, path.name
-        assert "devserver" not in text, path.name
+        imported = {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
+        imported |= {f"{n.module}.{a.name}" if n.module else a.name
+                     for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) for a in n.names}
+        imported |= {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module}
+        assert not {m.rsplit(".", 1)[-1] for m in imported} & {t[:-3] for t in tools}, path.name
     for path in sorted((ROOT / "solver").rglob("*.py")):
         tree = ast.parse(path.read_text())
         calls = {n.func.id for n in ast.walk(tree) if isinstance(n, ast.Call) and isinstance(n.func, ast.Name)}
