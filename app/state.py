@@ -295,6 +295,7 @@ class Explorer(param.Parameterized):
             return
         _OPEN.add(self)
         self.start()
+        self.tick()  # the first frame now, not a tick period later
         self._periodic = self._doc.add_periodic_callback(self.tick, TICK_MS)
 
     def start(self):

@@ -226,6 +226,10 @@ Fast._resources = {k: v for k, v in Fast._resources.items() if k != "font"}
 #: sessions (2 of 5 runs of the layout tests) components linked loading.css from the
 #: CDN. The server holds every file: never the CDN.
 _resources.use_cdn = _template_base.use_cdn = lambda: False
+#: Panel loads MathJax (bokeh-mathjax.min.js, 1.7 MB of the page's 5.9 MB of scripts)
+#: whenever a page has a Markdown or HTML pane, whether or not it holds any TeX;
+#: Bokeh's own check (a model whose text is TeX) still decides. None of ours is.
+_resources._panel_use_mathjax = lambda roots: False
 SYSTEM_FONT = "system-ui, -apple-system, 'Segoe UI', Roboto, 'Helvetica Neue', Arial, sans-serif"
 
 #: below 760 px (phones) the sidebar goes above the main area: one column
