@@ -28,10 +28,9 @@ import subprocess
 import sys
 import tempfile
 import time
-import urllib.request
 from pathlib import Path
 
-from .devserver import free_port, serve_args, start_server, stop_server
+from .devserver import await_liveness, free_port, serve_args, start_server, stop_server
 
 COOKIE = "sph1d_replica"
 
@@ -179,10 +178,9 @@ def start_cluster(port, procs=None, address="127.0.0.1", origins=None, cpus=None
     started = []
     try:
         # all at once: each warms its kernels and stored runs (~10 s), in parallel
-        pending = [start_server(p, cpus=cpus, origins=origins, wait=False) for p in ports]
-        for proc in pending:
-            started.append(proc)
-        for proc in pending:
+        for p in ports:
+            started.append(start_server(p, cpus=cpus, origins=origins, wait=False))
+        for proc in started:
             proc.wait_ready(timeout)
     except Exception:
         for proc in started:
@@ -197,20 +195,12 @@ def start_cluster(port, procs=None, address="127.0.0.1", origins=None, cpus=None
     proxy = subprocess.Popen([nginx, "-p", run_dir, "-c", str(conf), "-g", "daemon off;"],
                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     cluster = Cluster(started, proxy, run_dir, port)
-    deadline = time.time() + 20
-    while time.time() < deadline:
-        if proxy.poll() is not None:
-            err = proxy.stderr.read().decode(errors="replace")
-            cluster.stop()
-            raise RuntimeError(f"nginx exited: {err.strip()}")
-        try:
-            with urllib.request.urlopen(f"http://127.0.0.1:{port}/liveness", timeout=2) as r:
-                if r.status == 200:
-                    return cluster
-        except OSError:
-            time.sleep(0.2)
+    if await_liveness(port, proxy, 20):
+        return cluster
+    why = f"nginx exited: {proxy.stderr.read().decode(errors='replace').strip()}" if proxy.poll() is not None \
+        else f"nginx did not answer on port {port} within 20 s"
     cluster.stop()
-    raise RuntimeError(f"nginx did not answer on port {port} within 20 s")
+    raise RuntimeError(why)
 
 
 def main(argv=None):

@@ -78,18 +78,25 @@ def start_server(port, extra=(), timeout=120, cpus=None, origins=None, wait=True
     return proc
 
 
-def _wait_ready(proc, timeout):
+def await_liveness(port, proc, timeout):
+    """Ask http://127.0.0.1:port/liveness until it answers 200 (True), ``proc`` (the
+    process behind it) exits or ``timeout`` s pass (False)."""
     deadline = time.time() + timeout
-    while time.time() < deadline:
-        if proc.poll() is not None:
-            _give_up(proc, "panel serve exited")
+    while time.time() < deadline and proc.poll() is None:
         try:
-            with urllib.request.urlopen(f"http://127.0.0.1:{proc.port}/liveness", timeout=2) as r:
+            with urllib.request.urlopen(f"http://127.0.0.1:{port}/liveness", timeout=2) as r:
                 if r.status == 200:
-                    return proc
+                    return True
         except OSError:
             time.sleep(0.3)
-    _give_up(proc, f"panel serve did not answer /liveness within {timeout} s")
+    return False
+
+
+def _wait_ready(proc, timeout):
+    if not await_liveness(proc.port, proc, timeout):
+        _give_up(proc, "panel serve exited" if proc.poll() is not None
+                 else f"panel serve did not answer /liveness within {timeout} s")
+    return proc
 
 
 def _give_up(proc, why):

@@ -21,7 +21,7 @@ def tune_gc():
     A page is ~100,000 Python objects; with the default thresholds the GC scans
     the whole heap (every open page) again every few pages, which made a crowd's
     pages several times slower (100 visitors over 60 s: median 5.0 s with the
-    default, 0.9 s with these). The start-up objects are frozen out of its scans,
+    default, 1.0 s with these). The start-up objects are frozen out of its scans,
     it runs less often, and the full collection runs when pages are closed
     (``release_memory_soon``), where the garbage is."""
     gc.freeze()

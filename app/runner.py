@@ -61,6 +61,7 @@ class RunRecord(Job):
         self.readouts = None  # solver.readouts.Readouts of the finished run
         self.first_frame_at = None
         self.stored = False  # True: the frames are the process's shared run (app.shared)
+        self.offered = False  # True once offered to the shared store (app.shared.keep)
 
     def _add(self, frame):
         if self.first_frame_at is None:

@@ -86,7 +86,7 @@ class SharedRuns:
 
     def keep(self, record):
         """Store a session's finished run if its configuration is a known one."""
-        if not self.enabled or record.status != "done" or record.stored or getattr(record, "offered", False):
+        if not self.enabled or record.status != "done" or record.stored or record.offered:
             return
         record.offered = True
         if record.config in self.known():
