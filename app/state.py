@@ -473,8 +473,8 @@ class Explorer(param.Parameterized):
         if rec.status == "running":
             return f"running: t = {t_now:.3f} of {rec.config.t_end:g}"
         if rec.status == "done" and rec.stored:
-            return (f"run {rec.run_id} done: {rec.config.n_particles} particles, {rec.result.n_steps} steps "
-                    f"(computed once in this server process for every visitor)")
+            # short: it must fit a phone's width (the run is the process's shared one, app.shared)
+            return f"run {rec.run_id} done: {rec.config.n_particles} particles, {rec.result.n_steps} steps (shared)"
         if rec.status == "done":
             wall = rec.finished_at - rec.submitted
             return (f"run {rec.run_id} done: {rec.config.n_particles} particles, {rec.result.n_steps} steps "

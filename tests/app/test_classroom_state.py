@@ -59,7 +59,7 @@ def test_a_stored_run_is_served_at_once_as_this_sessions_own_record(explorer_fac
     np.testing.assert_array_equal(second.live.particles.data["p"], kept.frames[0].p)
     assert len(second.live.gauge_sources["A"].data["t"]) == len(kept.result.t)
     tick_until(second, _done(second))
-    assert "computed once in this server process" in second.status
+    assert second.status == f"run {rec.run_id} done: 440 particles, 2000 steps (shared)"
     np.testing.assert_array_equal(second.live.particles.data["p"], kept.result.final.p)
 
 
