@@ -232,16 +232,24 @@ _resources.use_cdn = _template_base.use_cdn = lambda: False
 _resources._panel_use_mathjax = lambda roots: False
 SYSTEM_FONT = "system-ui, -apple-system, 'Segoe UI', Roboto, 'Helvetica Neue', Arial, sans-serif"
 
-#: below 760 px (phones) the sidebar goes above the main area: one column
+#: below 760 px (phones) the sidebar goes above the main area: one column,
+#: and the page scrolls as one (the template gives the sidebar and the main
+#: area a scroll region each, one screen high: on a phone the sidebar's
+#: controls were cut off below the first screen, in a region of their own)
 PHONE_CSS = """
 @media (max-width: 760px) {
-  #content { flex-direction: column; }
-  #sidebar { min-width: 100%; max-width: 100%; box-sizing: border-box; }
-  #main { width: 100%; min-width: 0; box-sizing: border-box; }
+  body { overflow-y: auto; }
+  #content { flex-direction: column; height: auto; }
+  #sidebar { min-width: 100%; max-width: 100%; box-sizing: border-box; height: auto; overflow-y: visible; }
+  #main { width: 100%; min-width: 0; box-sizing: border-box; height: auto; overflow-y: visible; }
   #header .title { font-size: 17px; white-space: nowrap; overflow: hidden; text-overflow: ellipsis;
                    min-width: 0; flex: 1 1 auto; }
 }
 """
+
+
+#: an inline checkbox group wraps its boxes (the six case names are 690 px wide in one line)
+WRAP_CSS = ":host .bk-input-group { flex-wrap: wrap; }"
 
 
 def build_page(explorer):
@@ -265,7 +273,7 @@ def _tabs(explorer):
     """Readouts, x-t diagram, Compare and Study; all but the first are built when opened."""
     live = explorer.live
     pick = pn.widgets.CheckBoxGroup.from_param(explorer.param.compare_cases, inline=True,
-                                               sizing_mode="stretch_width")
+                                               sizing_mode="stretch_width", stylesheets=[WRAP_CSS])
     go = pn.widgets.Button(name="compare", button_type="primary", width=120)
     go.on_click(explorer.run_compare)
     compare_block = pn.Column(

@@ -21,6 +21,9 @@ TIME = "() => document.querySelector('body') && Array.from(Bokeh.documents[0].al
 MODAL_SHOWN = """() => { const m = document.getElementById('pn-Modal');
   return m.style.display === 'block' && m.querySelector('.pn-modal-content').getBoundingClientRect().height > 20; }"""
 SIZES = [(1280, 720), (1920, 1080), (390, 844)]
+REGIONS = """() => { const s = document.getElementById('sidebar'), m = document.getElementById('main');
+  return {sidebar: [s.scrollHeight, s.clientHeight], main: [m.scrollWidth, m.clientWidth],
+          page: [document.scrollingElement.scrollHeight, window.innerHeight]}; }"""
 
 
 @pytest.mark.parametrize("width, height", SIZES)
@@ -39,8 +42,21 @@ def test_the_page_fits_the_screen(browser, guarded, server, tmp_path, width, hei
             if width == 1280:  # a projector: the four plots without scrolling
                 assert bottom <= height + 0.5, (title, figs[title])
         lefts = sorted({round(figs[t][0]) for t in four})
+        regions = page.evaluate(REGIONS)
+        # nothing in the main area is wider than it (no sideways scroll inside it):
+        # the Compare tab's six case names wrap
+        assert regions["main"][0] <= regions["main"][1] + 1, regions
         if width == 390:
             assert len(lefts) == 1  # one column
+            # the page scrolls as one: the sidebar's controls are not cut off in a
+            # one-screen region of their own, and its last control is reached by scrolling
+            assert regions["sidebar"][0] <= regions["sidebar"][1] + 1, regions
+            assert regions["page"][0] > 2 * height, regions
+            last = page.get_by_role("button", name="profiles at the playhead (CSV)")
+            last.scroll_into_view_if_needed()
+            box = last.bounding_box()
+            assert box is not None and 0 <= box["y"] and box["y"] + box["height"] <= height, box
+            page.evaluate("() => window.scrollTo(0, 0)")
         if width == 1920:
             assert len(lefts) == 3  # the width is used: three plots side by side
         assert_clean(page)
