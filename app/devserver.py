@@ -1,6 +1,7 @@
 """Start `panel serve` of the explorer in a subprocess (browser tests and benchmarks)."""
 
 import os
+import re
 import shutil
 import socket
 import subprocess
@@ -110,6 +111,32 @@ def server_log(proc):
     """What the server has written so far."""
     with open(proc.log_path, errors="replace") as f:
         return f.read()
+
+
+_POOL_LINE = re.compile(r"page pool: .*?(\d+) of (\d+) ready")
+
+
+def pool_state(proc):
+    """(ready, size) of the process's page pool (app.pool) from its log; None before its first line."""
+    lines = _POOL_LINE.findall(server_log(proc))
+    return tuple(map(int, lines[-1])) if lines else None
+
+
+def pool_events(proc):
+    """How many pages the process's pool has built and handed out, from its log."""
+    text = server_log(proc)
+    return {"built": len(re.findall(r"page pool: \d+ of \d+ ready \(", text)),
+            "handed out": text.count("page pool: handed out a page")}
+
+
+def wait_pool_full(proc, timeout=90.0):
+    """Wait until every page of the process's pool is built; returns (ready, size)."""
+    end = time.time() + timeout
+    state = pool_state(proc)
+    while (state is None or state[0] < state[1]) and time.time() < end:
+        time.sleep(0.25)
+        state = pool_state(proc)
+    return state
 
 
 def stop_server(proc):

@@ -4,7 +4,8 @@ The first session of a server process (``panel serve --warm`` makes one at
 start-up) loads the solver's compiled kernels and computes the runs every
 visitor may ask for (app.shared). Each browser session gets its own Explorer;
 its first run starts at once (a stored run costs nothing) and plays once the
-browser shows the page.
+browser shows the page. Pages of the default URL are built ahead while the
+server is idle (app.pool).
 """
 
 import os
@@ -16,6 +17,7 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 import solver  # noqa: E402
 from app.state import Explorer  # noqa: E402
+from app import pool  # noqa: E402
 from app.page import serve_page, tune_gc  # noqa: E402
 from app.shared import SHARED  # noqa: E402
 from app.widgets import build_page  # noqa: E402
@@ -27,6 +29,7 @@ if not pn.state.cache.get("sph1d-warm"):
     solver.warm_up()
     SHARED.warm()  # the presets' and lessons' runs, computed once for every visitor
     tune_gc()
+    pool.install(pages_open=Explorer.pages_open)  # default pages built while the server is idle
     pn.state.cache["sph1d-warm"] = True
 
 explorer = Explorer()

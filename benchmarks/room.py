@@ -8,6 +8,8 @@ machine and prints:
   and the whole document, as a browser does on the server), /liveness meanwhile;
 - arrivals: 100 visitors over 60 s, the memory per open page, and the memory
   and threads once they have left.
+Each part starts once the processes' page pools are full (app.pool): a server
+that was idle for a few seconds before the visitors came.
 ``--procs N`` sets the processes (default: one per core), ``--single`` serves one
 process without the proxy instead, ``--skip-arrivals`` leaves out the 60 s part.
 Run: python benchmarks/room.py [--procs 2] [--single] [--skip-arrivals]
@@ -24,7 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "server")
 
 from app import visitors  # noqa: E402
 from app.cluster import start_cluster  # noqa: E402
-from app.devserver import free_port, start_server, stop_server  # noqa: E402
+from app.devserver import free_port, pool_state, start_server, stop_server, wait_pool_full  # noqa: E402
 from liveness import LivenessProbe  # noqa: E402
 
 FIRST_FRAME = """() => { if (!(window.Bokeh && Bokeh.documents.length)) return false;
@@ -88,10 +90,18 @@ def main():
         url, pids, stop = c.url, [p.pid for p in c.backends], c.stop
         how = f"{len(pids)} processes behind nginx"
     print(f"sph1d explorer, {how}, warmed in {time.perf_counter() - t0:.1f} s; {os.cpu_count()} CPUs")
+    procs = [proc] if args.single else c.backends
+
+    def pools_full():  # a server idle for a few seconds: its page pools are full (app.pool)
+        t = time.perf_counter()
+        states = [wait_pool_full(p) for p in procs]
+        return f"page pools {states} full after {time.perf_counter() - t:.1f} s of waiting"
+
     try:
-        print("one visitor, chromium 1280x720:")
+        print(f"one visitor, chromium 1280x720 ({pools_full()}):")
         one_browser(url)
         visitors.run_crowd(url, 4, 0.5)
+        print(f"  ({pools_full()})")
         probe = LivenessProbe(url)
         probe.start()
         room = visitors.run_crowd(url, 30, 3.0)
@@ -99,6 +109,7 @@ def main():
         report("30 visitors within 3 s", room, probe)
         if not args.skip_arrivals:
             time.sleep(20)  # the room's sessions are destroyed
+            print(f"  ({pools_full()}; ready pages per process: {[pool_state(p) for p in procs]})")
             before = [rss_mb(p) for p in pids]
             th = [threads(p) for p in pids]
             held = {}

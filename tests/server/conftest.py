@@ -5,7 +5,7 @@ import time
 
 import pytest
 
-from app.devserver import free_port, split_cpus, start_server, stop_server
+from app.devserver import free_port, pool_events, pool_state, split_cpus, start_server, stop_server, wait_pool_full
 from liveness import LivenessProbe
 
 
@@ -58,6 +58,16 @@ class Served:
             elif time.time() - since >= hold:
                 break
         return n
+
+    def pool(self):
+        """(ready, size) of the page pool (app.pool); None before its first line."""
+        return pool_state(self.proc)
+
+    def pool_events(self):
+        return pool_events(self.proc)
+
+    def wait_pool_full(self, timeout=90.0):
+        return wait_pool_full(self.proc, timeout)
 
     def settle_threads(self, target, timeout=20.0):
         """Wait until the thread count is back to ``target``; returns the last count."""

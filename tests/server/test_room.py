@@ -15,7 +15,7 @@ import pytest
 from pagejs import assert_clean, at_end, open_page, profile, status, wait_for
 
 import solver
-from app import visitors
+from app import pool, visitors
 from app.cluster import start_cluster
 from app.devserver import free_port
 from conftest import Served
@@ -68,6 +68,9 @@ def test_a_page_and_its_websocket_reach_the_process_that_built_it(cluster):
 def test_a_room_of_30_within_3_s_each_gets_the_whole_page(cluster):
     first = _one(visitors.visit, cluster.url)  # the page one visitor gets
     assert first.error is None and FIGURES <= set(first.titles) and first.models > 300
+    # a server that was idle a few seconds before the class came: its page pools are full
+    size = pool.pool_size()
+    assert [s.wait_pool_full() for s in cluster.served] == [(size, size)] * 2
     probe = LivenessProbe(cluster.url)
     probe.start()
     visits = _crowd(cluster.url, 30, 3.0)
@@ -122,6 +125,8 @@ def test_100_visitors_over_60_s_are_served_and_the_server_gives_back_threads_and
     for s in served:
         s.settle_solver_threads(0, timeout=30)
     threads = [s.steady_threads() for s in served]
+    size = pool.pool_size()
+    assert [s.wait_pool_full() for s in served] == [(size, size)] * 2  # the pools are part of "before"
     before = [s.rss_mb() for s in served]
     held = {}
 

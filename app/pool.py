@@ -1,0 +1,200 @@
+"""Pages built while the server is idle, handed to the next visitors of the default page.
+
+A page costs ~0.5 s of the event loop to build (benchmarks/page_build.py), and
+Bokeh builds it inside the visitor's request: a class that opens the link in
+the same minute queues behind the builds. So each server process keeps up to
+``SPH1D_PAGE_POOL`` (default 16) documents of the default page, built by the
+app's own handlers while no visitor arrives, and a new session whose URL has
+no query (the link a teacher shares) gets one of them at once.
+
+How: ``install()`` (from app/explorer.py's start-up block) wraps Bokeh's
+``ApplicationContext.create_session_if_needed``. A pooled document is built
+with a session context of its own (no request, no query) and gets the
+visitor's session context, id and token when it is handed out; its callbacks
+(the first run, the tick at "document ready") are scheduled by the
+ServerSession made then, as for any document. A URL with a query, another
+path (a ``--prefix``), or an empty pool goes to Bokeh's own code unchanged.
+
+Refilling is gentle on open pages: it starts once no session has been created
+for ``IDLE_S`` and the loop runs its callbacks on time (a build holds the loop
+for ~0.5 s; started while the last visitors' documents were still queued, it
+made them wait); it builds back to back while no page is open in the process,
+and one page every ``BUSY_GAP_S`` while pages play.
+"""
+
+import logging
+import os
+import time
+import weakref
+
+# under Bokeh's server logger, so that the lines go where `panel serve --log-level`
+# sends the server's own (the log the load tests read the pool's state from)
+log = logging.getLogger("bokeh.server.sph1d_pool")
+
+APP_URL = "/explorer"
+IDLE_S = 3.0
+BUSY_GAP_S = 2.0
+LATE_S = 0.05  # a fill callback this late means the loop still has work queued
+
+
+def pool_size():
+    """SPH1D_PAGE_POOL, the pages kept per process (0 turns the pool off)."""
+    value = os.environ.get("SPH1D_PAGE_POOL", "16")
+    try:
+        return max(0, int(value))
+    except ValueError:
+        log.warning("SPH1D_PAGE_POOL=%r is not a whole number of pages: 16 are kept", value)
+        return 16
+
+
+class PagePool:
+    """Pre-built documents of one ApplicationContext (the explorer's)."""
+
+    def __init__(self, context, size, pages_open=lambda: 0):
+        self.context = context
+        self.size = size
+        self.pages_open = pages_open
+        self.docs = []
+        self.last_session = time.monotonic()
+        self.built = self.served = self.failed = 0
+        self._scheduled = False
+        self._due = 0.0
+
+    # ----- filling -------------------------------------------------------
+    def schedule(self, delay=0.0):
+        if self._scheduled or len(self.docs) >= self.size or self.failed:
+            return
+        from tornado.ioloop import IOLoop
+        self._scheduled = True
+        self._due = time.monotonic() + delay
+        IOLoop.current().call_later(delay, self._fill)
+
+    def _fill(self):
+        self._scheduled = False
+        now = time.monotonic()
+        quiet = now - self.last_session
+        if quiet < IDLE_S:
+            self.schedule(IDLE_S - quiet + 0.05)
+            return
+        if now - self._due > LATE_S:  # the loop is still serving the last visitors' documents
+            self.schedule(0.5)
+            return
+        doc = self.build()
+        if doc is None:
+            return
+        self.docs.append(doc)
+        log.info("page pool: %d of %d ready (%d built, %d handed out)",
+                 len(self.docs), self.size, self.built, self.served)
+        self.schedule(BUSY_GAP_S if self.pages_open() else 0.0)
+
+    def build(self):
+        """One document of the default page, built by the app's handlers."""
+        from bokeh.document import Document
+        from bokeh.server.contexts import BokehSessionContext, _RequestProxy
+        doc = Document()
+        ctx = BokehSessionContext("sph1d-pooled-page", self.context.server_context, doc,
+                                  logout_url=self.context._logout_url)
+        ctx._request = _RequestProxy(None, arguments={}, cookies={}, headers={})
+        doc._session_context = weakref.ref(ctx)
+        doc._sph1d_pool_context = ctx  # the weakref's target, until a visitor's replaces it
+        app = self.context._application
+        app.initialize_document(doc)
+        if any(getattr(h, "failed", False) for h in app.handlers):
+            self.failed += 1  # the app does not build: Bokeh's own path will say why, per visitor
+            log.error("sph1d page pool: the app failed to build a page; pool off")
+            return None
+        self.built += 1
+        return doc
+
+    # ----- handing out ---------------------------------------------------
+    def wants(self, request, token):
+        """True if this request may get a pooled page: the default page (no query)."""
+        if not self.docs or request is None:
+            return False
+        path = getattr(request, "path", "") or ""
+        if path.rstrip("/") not in (APP_URL, APP_URL + "/ws"):
+            return False
+        from bokeh.util.token import get_token_payload
+        payload = get_token_payload(token) if token else {}
+        args = payload.get("arguments")
+        if args is None:
+            args = dict(getattr(request, "arguments", {}) or {})
+        return not any(k != "bokeh-session-id" for k in args)
+
+    async def hand_out(self, session_id, request, token):
+        """Make the session ``session_id`` from a pooled document, as Bokeh would."""
+        from bokeh.server.contexts import BokehSessionContext, _RequestProxy
+        from bokeh.server.session import ServerSession
+        from bokeh.util.token import get_token_payload
+        from tornado import gen
+        context = self.context
+        doc = self.docs.pop()
+        future = context._pending_sessions[session_id] = gen.Future()
+        try:
+            ctx = BokehSessionContext(session_id, context.server_context, doc,
+                                      logout_url=context._logout_url)
+            payload = get_token_payload(token) if token else {}
+            if "cookies" in payload and "headers" in payload and "Cookie" not in payload["headers"]:
+                payload["headers"]["Cookie"] = "; ".join(f"{k}={v}" for k, v in payload["cookies"].items())
+            ctx._request = _RequestProxy(request, arguments=payload.get("arguments"),
+                                         cookies=payload.get("cookies"), headers=payload.get("headers"))
+            ctx._token = token
+            doc._session_context = weakref.ref(ctx)
+            del doc._sph1d_pool_context
+            try:
+                await context._application.on_session_created(ctx)
+            except Exception as e:  # as Bokeh does: logged, the session still made
+                log.error("Failed to run session creation hooks %r", e, exc_info=True)
+            session = ServerSession(session_id, doc, io_loop=context._loop, token=token)
+            context._sessions[session_id] = session
+            ctx._set_session(session)
+            context._session_contexts[session_id] = ctx
+            self.served += 1
+            future.set_result(session)
+            log.info("page pool: handed out a page; %d of %d ready", len(self.docs), self.size)
+        except BaseException as e:
+            future.set_exception(e)
+            raise
+        finally:
+            del context._pending_sessions[session_id]
+        return session
+
+
+POOLS = {}  # ApplicationContext -> PagePool
+
+
+def install(pages_open=lambda: 0):
+    """Wrap Bokeh's session creation once per process (idempotent)."""
+    from bokeh.server.contexts import ApplicationContext
+    if getattr(ApplicationContext, "_sph1d_pool", False) or pool_size() == 0:
+        return
+    original_init = ApplicationContext.__init__
+    original_create = ApplicationContext.create_session_if_needed
+
+    def pool_of(context):
+        if getattr(context, "_url", None) != APP_URL:
+            return None
+        if context not in POOLS:
+            POOLS[context] = PagePool(context, pool_size(), pages_open)
+        return POOLS[context]
+
+    def __init__(self, *args, **kwargs):
+        original_init(self, *args, **kwargs)
+        pool = pool_of(self)
+        if pool is not None:
+            pool.schedule(IDLE_S)
+
+    async def create_session_if_needed(self, session_id, request=None, token=None):
+        pool = pool_of(self)
+        if pool is not None:
+            new = session_id and session_id not in self._sessions and session_id not in self._pending_sessions
+            if new:
+                pool.last_session = time.monotonic()
+                if pool.wants(request, token):
+                    await pool.hand_out(session_id, request, token)
+                pool.schedule(IDLE_S)
+        return await original_create(self, session_id, request, token)
+
+    ApplicationContext.__init__ = __init__
+    ApplicationContext.create_session_if_needed = create_session_if_needed
+    ApplicationContext._sph1d_pool = True

@@ -1,0 +1,48 @@
+"""app.pool without a server: which requests get a pooled page, and the pool's size setting."""
+
+from types import SimpleNamespace
+
+import pytest
+from bokeh.util.token import generate_jwt_token, generate_session_id
+
+from app import pool
+
+
+def _pool(ready=2):
+    p = pool.PagePool(context=None, size=4)
+    p.docs = [object()] * ready
+    return p
+
+
+def _request(path="/explorer", **args):
+    return SimpleNamespace(path=path, arguments={k: [v.encode()] for k, v in args.items()})
+
+
+def _token(arguments):
+    return generate_jwt_token(generate_session_id(), extra_payload={"arguments": arguments})
+
+
+def test_the_default_page_gets_a_pooled_one_on_its_get_and_on_its_websocket():
+    p = _pool()
+    assert p.wants(_request(), None)
+    assert p.wants(_request("/explorer/"), None)
+    assert p.wants(_request("/explorer/ws"), _token({}))
+    assert p.wants(_request("/explorer", **{"bokeh-session-id": "abc"}), None)
+
+
+def test_a_query_another_path_or_an_empty_pool_goes_to_bokeh():
+    p = _pool()
+    assert not p.wants(_request(preset="test-case"), None)
+    assert not p.wants(_request("/explorer/ws"), _token({"preset": [b"test-case"]}))  # the page's query
+    assert not p.wants(_request("/sph1d/explorer"), None)  # behind a --prefix: built as usual
+    assert not p.wants(None, None)
+    assert not _pool(ready=0).wants(_request(), None)
+
+
+@pytest.mark.parametrize("value, size", [(None, 16), ("4", 4), ("0", 0), ("-3", 0), ("lots", 16)])
+def test_the_pool_size_comes_from_sph1d_page_pool(monkeypatch, value, size):
+    if value is None:
+        monkeypatch.delenv("SPH1D_PAGE_POOL", raising=False)
+    else:
+        monkeypatch.setenv("SPH1D_PAGE_POOL", value)
+    assert pool.pool_size() == size
