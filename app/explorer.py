@@ -29,7 +29,7 @@ if not pn.state.cache.get("sph1d-warm"):
     solver.warm_up()
     SHARED.warm()  # the presets' and lessons' runs, computed once for every visitor
     tune_gc()
-    pool.install(pages_open=Explorer.pages_open)  # default pages built while the server is idle
+    pool.install()  # default pages built while the server is idle
     pn.state.cache["sph1d-warm"] = True
 
 explorer = Explorer()

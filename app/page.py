@@ -44,6 +44,11 @@ def release_memory_soon(delay=5.0):
     IOLoop.current().call_later(delay, _release)
 
 
+def release_pending():
+    """True while a release is scheduled (pages were closed and their memory is not back yet)."""
+    return _trim["pending"]
+
+
 def _release():
     _trim["pending"] = False
     gc.collect()

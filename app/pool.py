@@ -15,11 +15,16 @@ visitor's session context, id and token when it is handed out; its callbacks
 ServerSession made then, as for any document. A URL with a query, another
 path (a ``--prefix``), or an empty pool goes to Bokeh's own code unchanged.
 
-Refilling is gentle on open pages: it starts once no session has been created
-for ``IDLE_S`` and the loop runs its callbacks on time (a build holds the loop
-for ~0.5 s; started while the last visitors' documents were still queued, it
-made them wait); it builds back to back while no page is open in the process,
-and one page every ``BUSY_GAP_S`` while pages play.
+Refilling waits until
+- no session has been created for ``IDLE_S``, and the loop runs its callbacks on
+  time (a build holds the loop for ~0.5 s; started while the last visitors'
+  documents were still queued, it made them wait);
+- no session is waiting to be destroyed (a page whose browser has left) and the
+  memory of destroyed ones has been given back (app.page.release_memory_soon):
+  pages built while the closed ones were still garbage took new memory, and
+  after 100 visitors one process kept 94-169 MB more than before them. Open
+  pages do not hold it back: a teacher's page may stay open all day.
+Then it builds back to back, one page per turn of the loop.
 """
 
 import logging
@@ -33,7 +38,6 @@ log = logging.getLogger("bokeh.server.sph1d_pool")
 
 APP_URL = "/explorer"
 IDLE_S = 3.0
-BUSY_GAP_S = 2.0
 LATE_S = 0.05  # a fill callback this late means the loop still has work queued
 
 
@@ -50,10 +54,9 @@ def pool_size():
 class PagePool:
     """Pre-built documents of one ApplicationContext (the explorer's)."""
 
-    def __init__(self, context, size, pages_open=lambda: 0):
+    def __init__(self, context, size):
         self.context = context
         self.size = size
-        self.pages_open = pages_open
         self.docs = []
         self.last_session = time.monotonic()
         self.built = self.served = self.failed = 0
@@ -76,8 +79,8 @@ class PagePool:
         if quiet < IDLE_S:
             self.schedule(IDLE_S - quiet + 0.05)
             return
-        if now - self._due > LATE_S:  # the loop is still serving the last visitors' documents
-            self.schedule(0.5)
+        if now - self._due > LATE_S or self._closed_pages_pending():
+            self.schedule(0.5)  # the loop still serves the last visitors, or closed pages are not freed yet
             return
         doc = self.build()
         if doc is None:
@@ -85,7 +88,12 @@ class PagePool:
         self.docs.append(doc)
         log.info("page pool: %d of %d ready (%d built, %d handed out)",
                  len(self.docs), self.size, self.built, self.served)
-        self.schedule(BUSY_GAP_S if self.pages_open() else 0.0)
+        self.schedule(0.0)
+
+    def _closed_pages_pending(self):
+        from app.page import release_pending
+        sessions = getattr(self.context, "_sessions", {})
+        return release_pending() or any(s.connection_count == 0 for s in sessions.values())
 
     def build(self):
         """One document of the default page, built by the app's handlers."""
@@ -163,7 +171,7 @@ class PagePool:
 POOLS = {}  # ApplicationContext -> PagePool
 
 
-def install(pages_open=lambda: 0):
+def install():
     """Wrap Bokeh's session creation once per process (idempotent)."""
     from bokeh.server.contexts import ApplicationContext
     if getattr(ApplicationContext, "_sph1d_pool", False) or pool_size() == 0:
@@ -175,7 +183,7 @@ def install(pages_open=lambda: 0):
         if getattr(context, "_url", None) != APP_URL:
             return None
         if context not in POOLS:
-            POOLS[context] = PagePool(context, pool_size(), pages_open)
+            POOLS[context] = PagePool(context, pool_size())
         return POOLS[context]
 
     def __init__(self, *args, **kwargs):

@@ -283,11 +283,6 @@ class Explorer(param.Parameterized):
             self._doc.add_timeout_callback(self.start, 0)
             pn.state.onload(self._on_ready)
 
-    @staticmethod
-    def pages_open():
-        """How many Explorers of this process have their page shown in a browser."""
-        return len(_OPEN)
-
     def _page_left(self):
         """True once the browser that showed the page has closed its websocket."""
         ctx = self._doc.session_context if self._doc is not None else None

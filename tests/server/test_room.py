@@ -143,6 +143,8 @@ def test_100_visitors_over_60_s_are_served_and_the_server_gives_back_threads_and
     # closed sessions are destroyed 15 s after their socket closed (app.devserver), and
     # the memory goes back 5 s after the last one (app.page.release_memory_soon)
     after_threads = [s.settle_threads(t, timeout=45) for s, t in zip(served, threads)]
+    # like with like: the pools refill once the closed pages' memory is back (app.pool)
+    assert [s.wait_pool_full(timeout=120) for s in served] == [(size, size)] * 2
     end = time.time() + 60
     after = [s.rss_mb() for s in served]
     while time.time() < end and any(a - b >= 50 for a, b in zip(after, before)):
