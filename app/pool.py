@@ -82,7 +82,12 @@ class PagePool:
         if now - self._due > LATE_S or self._closed_pages_pending():
             self.schedule(0.5)  # the loop still serves the last visitors, or closed pages are not freed yet
             return
-        doc = self.build()
+        try:
+            doc = self.build()
+        except Exception:  # the visitors' own builds will show the error; the pool stops
+            self.failed += 1
+            log.exception("page pool: building a page failed; pool off")
+            return
         if doc is None:
             return
         self.docs.append(doc)

@@ -1,5 +1,6 @@
 """app.pool without a server: which requests get a pooled page, and the pool's size setting."""
 
+import time
 from types import SimpleNamespace
 
 import pytest
@@ -46,3 +47,19 @@ def test_the_pool_size_comes_from_sph1d_page_pool(monkeypatch, value, size):
     else:
         monkeypatch.setenv("SPH1D_PAGE_POOL", value)
     assert pool.pool_size() == size
+
+
+def test_a_page_that_fails_to_build_turns_the_pool_off_and_is_logged(caplog):
+    class Failing(pool.PagePool):
+        def build(self):
+            raise RuntimeError("the app raised")
+
+    p = Failing(context=SimpleNamespace(_sessions={}), size=4)
+    p.last_session -= 10 * pool.IDLE_S  # quiet for long enough
+    p._due = time.monotonic()  # and called on time, as schedule() would
+    with caplog.at_level("ERROR", logger=pool.log.name):
+        p._fill()
+    assert p.failed == 1 and p.docs == [] and not p._scheduled
+    assert "building a page failed" in caplog.text
+    p.schedule()  # once off, it stays off (the visitors' own builds show the error)
+    assert not p._scheduled
