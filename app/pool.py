@@ -32,11 +32,14 @@ import os
 import time
 import weakref
 
+from app import snapshot
+
 # under Bokeh's server logger, so that the lines go where `panel serve --log-level`
 # sends the server's own (the log the load tests read the pool's state from)
 log = logging.getLogger("bokeh.server.sph1d_pool")
 
 APP_URL = "/explorer"
+POOLED_ID = "sph1d-pooled-page"  # the session id a pooled document is built with
 IDLE_S = 3.0
 LATE_S = 0.05  # a fill callback this late means the loop still has work queued
 
@@ -105,7 +108,7 @@ class PagePool:
         from bokeh.document import Document
         from bokeh.server.contexts import BokehSessionContext, _RequestProxy
         doc = Document()
-        ctx = BokehSessionContext("sph1d-pooled-page", self.context.server_context, doc,
+        ctx = BokehSessionContext(POOLED_ID, self.context.server_context, doc,
                                   logout_url=self.context._logout_url)
         ctx._request = _RequestProxy(None, arguments={}, cookies={}, headers={})
         doc._session_context = weakref.ref(ctx)
@@ -117,6 +120,7 @@ class PagePool:
             log.error("sph1d page pool: the app failed to build a page; pool off")
             return None
         self.built += 1
+        snapshot.take(doc)  # its websocket's first reply, serialised now (app.snapshot)
         return doc
 
     # ----- handing out ---------------------------------------------------
@@ -208,6 +212,7 @@ def install():
                 pool.schedule(IDLE_S)
         return await original_create(self, session_id, request, token)
 
+    snapshot.install()
     ApplicationContext.__init__ = __init__
     ApplicationContext.create_session_if_needed = create_session_if_needed
     ApplicationContext._sph1d_pool = True

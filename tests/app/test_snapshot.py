@@ -1,0 +1,107 @@
+"""A pooled page's first websocket reply, serialised ahead (app.snapshot), without a
+server: it is Bokeh's own reply while the document is unchanged, and any change, or
+a document inside a hold, gets a reply serialised anew."""
+
+import panel as pn
+import pytest
+from bokeh.core.json_encoder import serialize_json
+from bokeh.document import Document
+from bokeh.models import ColumnDataSource, Div
+from bokeh.protocol import Protocol
+from panel.io.state import set_curdoc
+
+from app import snapshot
+from app.page import serve_page
+from app.state import Explorer
+from app.widgets import build_page
+
+
+@pytest.fixture
+def page():
+    """The explorer's page in a document, as a session builds it (no server)."""
+    snapshot.install()
+    doc = Document()
+    with set_curdoc(doc):
+        e = Explorer(preset="test-case")
+        serve_page(build_page(e), doc)
+    yield doc, e
+    e.close()
+    pn.state.reset()
+
+
+def _reply(doc):
+    return Protocol().create("PULL-DOC-REPLY", "msg-1", doc)
+
+
+def _canonical(content, buffers):
+    """The reply as JSON with its buffers' ids (new on every serialisation) by position."""
+    text = serialize_json(content)
+    for i, b in enumerate(buffers):
+        text = text.replace(f'"{b.id}"', f'"buffer-{i}"')
+    return text, [bytes(b.data) for b in buffers]
+
+
+def test_an_unchanged_page_gets_its_snapshot_which_is_bokehs_own_reply_once(page):
+    doc, _ = page
+    snapshot.take(doc)
+    taken = doc._sph1d_snapshot.serialized
+    sent = dict(snapshot.STATS)
+    msg = _reply(doc)
+    assert msg.content["doc"] is taken.content and snapshot.STATS["sent"] == sent["sent"] + 1
+    fresh = doc.to_json()
+    assert len(msg.buffers) == len(fresh.buffers) > 0  # the data sources' arrays
+    assert _canonical(msg.content, msg.buffers) == _canonical({"doc": fresh.content}, fresh.buffers)
+    assert msg.header["reqid"] == "msg-1" and msg.header["num_buffers"] == len(fresh.buffers)
+    again = _reply(doc)  # once: a second pull (a reconnect) is serialised as Bokeh does
+    assert again.content["doc"] is not taken.content and snapshot.STATS["sent"] == sent["sent"] + 1
+    assert doc.callbacks._change_callbacks == {}  # the snapshot's callback is gone with it
+
+
+def _restart(e):
+    e.alpha_rho = 0.7  # the app's own change: a new run, the figures reset, the status
+
+
+def _stream(e):
+    doc = e._doc
+    source = next(m for m in doc.models if isinstance(m, ColumnDataSource) and m.data)
+    source.stream({k: [v[0]] for k, v in source.data.items()})
+
+
+def _root(e):
+    e._doc.add_root(Div(text="a new root"))
+
+
+def _title(e):
+    e._doc.title = "another title"
+
+
+@pytest.mark.parametrize("change", [_restart, _stream, _root, _title])
+def test_a_page_changed_after_its_snapshot_is_serialised_anew(page, change):
+    doc, e = page
+    snapshot.take(doc)
+    stale = snapshot.STATS["stale"]
+    with set_curdoc(doc):
+        change(e)
+    msg = _reply(doc)
+    assert msg.content["doc"] is not None and snapshot.STATS["stale"] == stale + 1
+    fresh = doc.to_json()
+    assert _canonical(msg.content, msg.buffers) == _canonical({"doc": fresh.content}, fresh.buffers)
+
+
+def test_a_page_inside_a_hold_is_serialised_anew(page):
+    doc, _ = page
+    snapshot.take(doc)
+    doc.hold("combine")  # changed, its events not sent yet: the snapshot cannot know
+    doc.title = "held"
+    try:
+        msg = _reply(doc)
+    finally:
+        doc.unhold()
+    assert msg.content["doc"]["title"] == "held"
+
+
+def test_a_document_without_a_snapshot_is_left_to_bokeh(page):
+    doc, _ = page
+    stats = dict(snapshot.STATS)
+    msg = _reply(doc)
+    assert msg.content["doc"]["title"] == doc.title and snapshot.STATS == stats
