@@ -124,25 +124,25 @@ class PagePool:
         return doc
 
     # ----- handing out ---------------------------------------------------
-    def wants(self, request, token):
-        """True if this request may get a pooled page: the default page (no query)."""
+    def wants(self, request, payload):
+        """True if this request may get a pooled page: the default page (no query).
+        ``payload``: the session token's payload (the page's query when a websocket
+        makes the session)."""
         if not self.docs or request is None:
             return False
         path = getattr(request, "path", "") or ""
         if path.rstrip("/") not in (APP_URL, APP_URL + "/ws"):
             return False
-        from bokeh.util.token import get_token_payload
-        payload = get_token_payload(token) if token else {}
         args = payload.get("arguments")
         if args is None:
             args = dict(getattr(request, "arguments", {}) or {})
         return not any(k != "bokeh-session-id" for k in args)
 
-    async def hand_out(self, session_id, request, token):
-        """Make the session ``session_id`` from a pooled document, as Bokeh would."""
+    async def hand_out(self, session_id, request, token, payload):
+        """Make the session ``session_id`` from a pooled document, as Bokeh would
+        (Bokeh 3.9's create_session_if_needed, 3.10's _create_session)."""
         from bokeh.server.contexts import BokehSessionContext, _RequestProxy
         from bokeh.server.session import ServerSession
-        from bokeh.util.token import get_token_payload
         from tornado import gen
         context = self.context
         doc = self.docs.pop()
@@ -150,7 +150,6 @@ class PagePool:
         try:
             ctx = BokehSessionContext(session_id, context.server_context, doc,
                                       logout_url=context._logout_url)
-            payload = get_token_payload(token) if token else {}
             if "cookies" in payload and "headers" in payload and "Cookie" not in payload["headers"]:
                 payload["headers"]["Cookie"] = "; ".join(f"{k}={v}" for k, v in payload["cookies"].items())
             ctx._request = _RequestProxy(request, arguments=payload.get("arguments"),
@@ -162,7 +161,10 @@ class PagePool:
                 await context._application.on_session_created(ctx)
             except Exception as e:  # as Bokeh does: logged, the session still made
                 log.error("Failed to run session creation hooks %r", e, exc_info=True)
-            session = ServerSession(session_id, doc, io_loop=context._loop, token=token)
+            extra = {}
+            if hasattr(context, "_executor"):  # Bokeh >= 3.10: sessions serialise in its executor
+                extra["executor"] = context._executor
+            session = ServerSession(session_id, doc, io_loop=context._loop, token=token, **extra)
             context._sessions[session_id] = session
             ctx._set_session(session)
             context._session_contexts[session_id] = ctx
@@ -183,6 +185,7 @@ POOLS = {}  # ApplicationContext -> PagePool
 def install():
     """Wrap Bokeh's session creation once per process (idempotent)."""
     from bokeh.server.contexts import ApplicationContext
+    from bokeh.util.token import get_token_payload
     if getattr(ApplicationContext, "_sph1d_pool", False) or pool_size() == 0:
         return
     original_init = ApplicationContext.__init__
@@ -207,8 +210,9 @@ def install():
             new = session_id and session_id not in self._sessions and session_id not in self._pending_sessions
             if new:
                 pool.last_session = time.monotonic()
-                if pool.wants(request, token):
-                    await pool.hand_out(session_id, request, token)
+                payload = get_token_payload(token) if token else {}
+                if pool.wants(request, payload):
+                    await pool.hand_out(session_id, request, token, payload)
                 pool.schedule(IDLE_S)
         return await original_create(self, session_id, request, token)
 

@@ -274,10 +274,11 @@ class Explorer(param.Parameterized):
     def attach(self):
         """In a server session: the first run starts at once (computing while the browser
         loads the page; a stored run costs nothing), and once the browser shows the page
-        a tick every TICK_MS draws it. A stored first run is set up inside the page's
-        build, so that a page built ahead for the pool (app.pool) is serialised then
-        (app.snapshot) as its visitor's websocket gets it, and a page built on request
-        is the same page.
+        a tick every TICK_MS draws it. A stored first run is set up, and its first
+        frame and gauge histories drawn, inside the page's build: the page arrives
+        with them (its first frame needs no tick after "document ready"), a page built
+        ahead for the pool (app.pool) is serialised then (app.snapshot) as its
+        visitor's websocket gets it, and a page built on request is the same page.
 
         Bokeh's own periodic callback, not Panel's (which waits for "document
         ready" per call), added at ready: a session no browser shows (bokeh.client,
@@ -285,7 +286,8 @@ class Explorer(param.Parameterized):
         if self._periodic is None and not self._closed:
             cfg = self._safe_config()
             if cfg is not None and SHARED.run(cfg) is not None:
-                self.start()  # a stored run: set up now, inside the page's build
+                self.start()  # a stored run: set up now, inside the page's build,
+                self._tick_run(0.0)  # and its first frame drawn: the page arrives with it
             else:
                 self._doc.add_timeout_callback(self.start, 0)
             pn.state.onload(self._on_ready)

@@ -2,8 +2,9 @@
 
 Starts app.cluster (nginx in front of one explorer process per core) on this
 machine and prints:
-- one visitor in chromium: navigation -> first frame in the page, and the
-  frames per second reaching the page in the 4 s after it (the first playback);
+- one visitor in chromium: navigation -> first frame on the screen (its data in
+  the page and every view rendered), and the frames per second reaching the
+  page in the 4 s after it (the first playback);
 - a room: 30 visitors within 3 s (app.visitors: the page, then its websocket
   and the whole document, as a browser does on the server), /liveness meanwhile;
 - arrivals: 100 visitors over 60 s, the memory per open page, and the memory
@@ -29,10 +30,12 @@ from app.cluster import start_cluster  # noqa: E402
 from app.devserver import free_port, pool_state, start_server, stop_server, wait_pool_full  # noqa: E402
 from liveness import LivenessProbe  # noqa: E402
 
+# the first frame on the screen: the particles' data in the page and every view rendered
+# (the page arrives with frame 0 in its document, app.state.Explorer.attach; drawn once idle)
 FIRST_FRAME = """() => { if (!(window.Bokeh && Bokeh.documents.length)) return false;
   const src = Array.from(Bokeh.documents[0].all_models).find(m => m.type === 'ColumnDataSource'
       && 'p' in m.data && 'material' in m.data);
-  if (!src || !src.data.p.length) return false;
+  if (!src || !src.data.p.length || !Bokeh.documents[0].is_idle) return false;
   window.__frames = [performance.now()];
   src.change.connect(() => window.__frames.push(performance.now()));
   return true; }"""

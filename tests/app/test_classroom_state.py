@@ -123,6 +123,46 @@ def test_a_session_that_no_browser_shows_starts_its_run_but_never_ticks(shared):
     assert e not in _OPEN
 
 
+def test_a_stored_first_run_is_set_up_and_drawn_inside_the_pages_build(explorer_factory, tick_until, shared):
+    """With its run stored, a session's page is built with frame 0 and the whole gauge
+    histories in it (what a pooled page is serialised with, app.snapshot): no timeout
+    callback, and the first tick at "document ready" sends nothing again."""
+    from app.state import Explorer
+    shared.enabled = True
+    first = explorer_factory(preset="test-case", speed=2.0)
+    first.start()
+    tick_until(first, _done(first))
+    kept = first._record
+
+    class Request:
+        arguments, cookies, headers = {}, {}, {}
+
+    class Context:
+        id, server_context, request = "s2", None, Request()
+        def with_locked_document(self, f):  # noqa: E301 - a stand-in
+            return f(None)
+
+    doc = Document()
+    doc._session_context = lambda: Context()
+    with set_curdoc(doc):
+        e = Explorer(preset="test-case")
+        e.attach()
+    try:
+        assert [cb for cb in doc.session_callbacks if type(cb).__name__ == "TimeoutCallback"] == []
+        assert e._started and e._record.stored and e.playing and e.time == 0.0
+        np.testing.assert_array_equal(e.live.particles.data["p"], kept.frames[0].p)
+        gauges = {k: len(src.data["t"]) for k, src in e.live.gauge_sources.items()}
+        assert gauges == {k: len(kept.result.t) for k in gauges}
+        assert e.status.startswith(f"run {e._record.run_id} done") and e.progress == 100
+        changes = []
+        doc.on_change(changes.append)
+        e._last_tick = None
+        e._tick_run(0.0)  # what the first tick at "document ready" does with no time passed
+        assert changes == []
+    finally:
+        e.close(remove_callback=False)
+
+
 def test_hidden_parts_are_built_only_when_first_shown(explorer_factory):
     e = explorer_factory(preset="test-case")
     live = e.live

@@ -4,7 +4,7 @@ import time
 from types import SimpleNamespace
 
 import pytest
-from bokeh.util.token import generate_jwt_token, generate_session_id
+from bokeh.util.token import generate_jwt_token, generate_session_id, get_token_payload
 
 from app import pool
 
@@ -19,25 +19,26 @@ def _request(path="/explorer", **args):
     return SimpleNamespace(path=path, arguments={k: [v.encode()] for k, v in args.items()})
 
 
-def _token(arguments):
-    return generate_jwt_token(generate_session_id(), extra_payload={"arguments": arguments})
+def _payload(arguments):
+    """The payload of a session token carrying the page's query, as the websocket's."""
+    return get_token_payload(generate_jwt_token(generate_session_id(), extra_payload={"arguments": arguments}))
 
 
 def test_the_default_page_gets_a_pooled_one_on_its_get_and_on_its_websocket():
     p = _pool()
-    assert p.wants(_request(), None)
-    assert p.wants(_request("/explorer/"), None)
-    assert p.wants(_request("/explorer/ws"), _token({}))
-    assert p.wants(_request("/explorer", **{"bokeh-session-id": "abc"}), None)
+    assert p.wants(_request(), {})
+    assert p.wants(_request("/explorer/"), {})
+    assert p.wants(_request("/explorer/ws"), _payload({}))
+    assert p.wants(_request("/explorer", **{"bokeh-session-id": "abc"}), {})
 
 
 def test_a_query_another_path_or_an_empty_pool_goes_to_bokeh():
     p = _pool()
-    assert not p.wants(_request(preset="test-case"), None)
-    assert not p.wants(_request("/explorer/ws"), _token({"preset": [b"test-case"]}))  # the page's query
-    assert not p.wants(_request("/sph1d/explorer"), None)  # behind a --prefix: built as usual
-    assert not p.wants(None, None)
-    assert not _pool(ready=0).wants(_request(), None)
+    assert not p.wants(_request(preset="test-case"), {})
+    assert not p.wants(_request("/explorer/ws"), _payload({"preset": [b"test-case"]}))  # the page's query
+    assert not p.wants(_request("/sph1d/explorer"), {})  # behind a --prefix: built as usual
+    assert not p.wants(None, {})
+    assert not _pool(ready=0).wants(_request(), {})
 
 
 @pytest.mark.parametrize("value, size", [(None, 16), ("4", 4), ("0", 0), ("-3", 0), ("lots", 16)])

@@ -63,7 +63,8 @@ def _restart(e):
 
 def _stream(e):
     doc = e._doc
-    source = next(m for m in doc.models if isinstance(m, ColumnDataSource) and m.data)
+    source = next(m for m in doc.models if isinstance(m, ColumnDataSource)
+                  and m.data and all(len(v) for v in m.data.values()))
     source.stream({k: [v[0]] for k, v in source.data.items()})
 
 
