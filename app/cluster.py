@@ -58,7 +58,12 @@ def _world_readable(folder):
 def nginx_config(backends, listen, run_dir=None, static=True, worker_user=None, tls=None, comment=""):
     """nginx.conf text: ``listen`` ("host:port" or port) in front of ``backends`` ("host:port").
 
-    Pages go to the backend with the fewest connections (least_conn); the answer
+    Pages go to the backend with the fewest connections (least_conn); only pages do:
+    /liveness and the static files the apps serve go through a round-robin group of
+    their own, since with them in the same group a health probe every 50 ms set the
+    pages' turn (nginx counts no websocket, which goes straight to its backend, so
+    the pages' backends tie and take turns): 14-16 of a room's first pages in a row
+    went to one process, past its page pool, while the other's sat ready. The answer
     sets a cookie with the backend's address, and a websocket request carrying it
     goes to that backend (a map of the known addresses: a forged cookie reaches
     no other host). ``run_dir``: where nginx keeps its pid, logs and temp files
@@ -70,13 +75,6 @@ def nginx_config(backends, listen, run_dir=None, static=True, worker_user=None, 
     paths = ""
     if run_dir is not None:
         paths = "\n".join(f"  {k}_temp_path {run_dir}/{k};" for k in ("client_body", "proxy", "fastcgi", "uwsgi", "scgi"))
-    statics = ""
-    if static and all(_world_readable(folder) for _, folder in _static_dirs()):
-        statics = "\n".join(f"""    location {prefix} {{
-      alias {folder}/;
-      expires 1d;
-      access_log off;
-    }}""" for prefix, folder in _static_dirs())
     proxy = """      proxy_http_version 1.1;
       proxy_set_header Upgrade $http_upgrade;
       proxy_set_header Connection $connection_upgrade;
@@ -87,6 +85,22 @@ def nginx_config(backends, listen, run_dir=None, static=True, worker_user=None, 
       proxy_buffering off;
       proxy_read_timeout 1h;
       add_header X-Sph1d-Replica $upstream_addr always;"""
+    other = f"""    location = /liveness {{
+      proxy_pass http://sph1d_other;
+{proxy}
+    }}"""
+    if static and all(_world_readable(folder) for _, folder in _static_dirs()):
+        statics = "\n".join(f"""    location {prefix} {{
+      alias {folder}/;
+      expires 1d;
+      access_log off;
+    }}""" for prefix, folder in _static_dirs())
+    else:  # served by the apps (nginx's workers cannot read them, or another machine has them)
+        statics = f"""    location /static/ {{
+      proxy_pass http://sph1d_other;
+{proxy}
+    }}"""
+    statics = other + "\n" + statics
     head = [f"# {line}" for line in comment.splitlines()]
     head += [f"pid {run_dir}/nginx.pid;", f"error_log {run_dir}/error.log warn;"] if run_dir else []
     listen_line = f"listen {listen};"
@@ -106,6 +120,10 @@ http {{
   map $http_upgrade $connection_upgrade {{ default upgrade; '' close; }}
   upstream sph1d {{
     least_conn;
+{servers}
+  }}
+  # all that is not a page: /liveness, the static files the apps serve
+  upstream sph1d_other {{
 {servers}
   }}
   # a websocket goes to the backend named by the cookie of its page; all else to the pool

@@ -38,7 +38,11 @@ def test_nginx_accepts_the_committed_config(tmp_path):
 
 def test_compose_replicas_are_the_proxys_backends_with_health_checks():
     services = COMPOSE["services"]
-    backends = re.findall(r"server (\S+) max_fails", CONF)
+    def group(name):  # the servers of one upstream block
+        return re.findall(r"server (\S+) max_fails", re.search(rf"upstream {name} {{(.*?)}}", CONF, re.S).group(1))
+    backends = group("sph1d")  # the pages' (least_conn)
+    assert "least_conn" in re.search(r"upstream sph1d {(.*?)}", CONF, re.S).group(1)
+    assert group("sph1d_other") == backends  # /liveness and the static files: the same replicas
     replicas = {name: s for name, s in services.items() if s.get("build")}
     assert len(replicas) >= 2
     addresses = sorted(f"{s['networks']['sph1d']['ipv4_address']}:5006" for s in replicas.values())
