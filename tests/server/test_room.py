@@ -65,6 +65,28 @@ def test_a_page_and_its_websocket_reach_the_process_that_built_it(cluster):
     assert lost.error is None and FIGURES <= set(lost.titles)
 
 
+def test_pages_take_turns_between_the_processes_whatever_else_is_asked(cluster):
+    """Only pages go through nginx's least_conn group: a /liveness probe and static
+    files between pages do not set the pages' turn (with them in the same group, every
+    page went to the same process: a room's first 14-16 pages in a row, past its pool)."""
+    import urllib.request
+
+    def get(path):
+        with urllib.request.urlopen(cluster.url + path, timeout=60) as r:
+            r.read()
+            return r.headers.get("X-Sph1d-Replica")
+
+    backends = {f"127.0.0.1:{p.port}" for p in cluster.backends}
+    pages = []
+    for _ in range(8):
+        pages.append(get("/explorer"))
+        get("/liveness")  # one probe, two static files (nginx's own or the app's): in one
+        get("/static/js/bokeh.min.js")  # round-robin group with the pages, each page would
+        get("/static/js/bokeh-widgets.min.js")  # go where the one before it went
+    assert set(pages) == backends
+    assert all(a != b for a, b in zip(pages, pages[1:]))  # one, the other, one, ...
+
+
 def test_a_room_of_30_within_3_s_each_gets_the_whole_page(cluster):
     first = _one(visitors.visit, cluster.url)  # the page one visitor gets
     assert first.error is None and FIGURES <= set(first.titles) and first.models > 300
