@@ -19,11 +19,14 @@ Refilling waits until
 - no session has been created for ``IDLE_S``, and the loop runs its callbacks on
   time (a build holds the loop for ~0.5 s; started while the last visitors'
   documents were still queued, it made them wait);
+- no page shown in a browser is playing its run (a build froze its animation for
+  0.6-1.7 s, 3 s after each visitor came); a page that has played to its end, or
+  was paused, does not hold the refill back;
 - no session is waiting to be destroyed (a page whose browser has left) and the
   memory of destroyed ones has been given back (app.page.release_memory_soon):
   pages built while the closed ones were still garbage took new memory, and
   after 100 visitors one process kept 94-169 MB more than before them. Open
-  pages do not hold it back: a teacher's page may stay open all day.
+  pages that do not play do not hold it back: a teacher's page may stay open all day.
 Then it builds back to back, one page per turn of the loop.
 """
 
@@ -82,8 +85,10 @@ class PagePool:
         if quiet < IDLE_S:
             self.schedule(IDLE_S - quiet + 0.05)
             return
-        if now - self._due > LATE_S or self._closed_pages_pending():
-            self.schedule(0.5)  # the loop still serves the last visitors, or closed pages are not freed yet
+        if now - self._due > LATE_S or self._closed_pages_pending() or self._pages_animating():
+            # the loop still serves the last visitors, closed pages are not freed yet,
+            # or a visitor watches a run play: a build now would freeze it
+            self.schedule(0.5)
             return
         try:
             doc = self.build()
@@ -97,6 +102,11 @@ class PagePool:
         log.info("page pool: %d of %d ready (%d built, %d handed out)",
                  len(self.docs), self.size, self.built, self.served)
         self.schedule(0.0)
+
+    @staticmethod
+    def _pages_animating():
+        from app.state import animating
+        return animating()
 
     def _closed_pages_pending(self):
         from app.page import release_pending

@@ -54,6 +54,13 @@ CURRENT = "current settings"
 _MATERIAL_CHOICES = ["custom"] + list(MATERIALS)
 
 
+def animating():
+    """True while a page shown in a browser plays its run (the run may still be computing).
+    app.pool builds no page meanwhile: a build holds the event loop for ~0.5 s, and
+    that page's playback froze for 0.6-1.7 s, 3 s after each visitor came."""
+    return any(e.playing for e in list(_OPEN))
+
+
 def _rho0(default):
     return param.Number(default, bounds=(0.01, 20.0), step=0.01, doc="reference density rho0 "
                         "(units of the projectile's density)")

@@ -3,8 +3,10 @@
 Starts app.cluster (nginx in front of one explorer process per core) on this
 machine and prints:
 - one visitor in chromium: navigation -> first frame on the screen (its data in
-  the page and every view rendered), and the frames per second reaching the
-  page in the 4 s after it (the first playback);
+  the page and every view rendered), and the first playback: the new frames
+  reaching the page, their rate from the first to the last, and their count over
+  the 4 s after the first frame (the default run plays for 3 s: 0.75 time units
+  at 0.25 per second, so a 4 s window holds ~3 s of frames);
 - a room: 30 visitors within 3 s (app.visitors: the page, then its websocket
   and the whole document, as a browser does on the server), /liveness meanwhile;
 - arrivals: 100 visitors over 60 s, the memory per open page, and the memory
@@ -63,13 +65,17 @@ def one_browser(url):
             page.goto(f"{url}/explorer", wait_until="commit")
             page.wait_for_function(FIRST_FRAME, polling="raf", timeout=60000)
             first = page.evaluate("() => window.__frames[0]")  # ms since navigation started
-            page.wait_for_timeout(4000)
-            frames = page.evaluate(f"() => window.__frames.filter(t => t <= {first} + 4000).length - 1")
-            results.append((first, frames / 4.0))
+            page.wait_for_timeout(6000)
+            times = page.evaluate("() => window.__frames")
+            in4 = sum(1 for t in times[1:] if t <= first + 4000)
+            played = (times[-1] - times[1]) / 1000 if len(times) > 2 else 0.0  # first to last new frame
+            results.append((first, in4 / 4.0, len(times) - 1, played))
             page.close()
         browser.close()
-    for k, (first, fps) in enumerate(results):
-        print(f"  visit {k + 1}: navigation -> first frame {first:6.0f} ms; first playback {fps:5.1f} frames/s "
+    for k, (first, fps, n, played) in enumerate(results):
+        rate = (n - 1) / played if played else 0.0
+        print(f"  visit {k + 1}: navigation -> first frame {first:6.0f} ms; first playback {n} frames in "
+              f"{played:.2f} s ({rate:.1f}/s), {fps:.1f}/s over the 4 s after the first frame "
               f"(targets: <= 1000 ms, >= 20/s)")
 
 

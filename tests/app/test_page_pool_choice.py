@@ -64,3 +64,43 @@ def test_a_page_that_fails_to_build_turns_the_pool_off_and_is_logged(caplog):
     assert "building a page failed" in caplog.text
     p.schedule()  # once off, it stays off (the visitors' own builds show the error)
     assert not p._scheduled
+
+
+def test_no_page_is_built_while_a_shown_page_plays(monkeypatch):
+    """A build holds the event loop for ~0.5 s: it waits while a visitor watches a run play."""
+    import app.state
+
+    class Counting(pool.PagePool):
+        def build(self):
+            self.built += 1
+            return object()
+
+    p = Counting(context=SimpleNamespace(_sessions={}), size=4)
+    p.last_session -= 10 * pool.IDLE_S
+    later = []
+    monkeypatch.setattr(p, "schedule", lambda delay=0.0: later.append(delay))
+    monkeypatch.setattr("app.page.release_pending", lambda: False)
+    monkeypatch.setattr(app.state, "animating", lambda: True)
+    p._due = time.monotonic()
+    p._fill()
+    assert p.built == 0 and later == [0.5]  # asked again in 0.5 s
+    monkeypatch.setattr(app.state, "animating", lambda: False)  # the run has played to its end
+    p._due = time.monotonic()
+    p._fill()
+    assert p.built == 1 and len(p.docs) == 1 and later == [0.5, 0.0]  # then back to back
+
+
+def test_animating_means_a_shown_page_is_playing(explorer_factory):
+    from app.state import _OPEN, animating
+    e = explorer_factory(preset="test-case")
+    _OPEN.add(e)  # shown in a browser (its "document ready")
+    try:
+        e.playing = True
+        assert animating()
+        e.playing = False
+        assert not animating()
+        e.playing = True
+        e.close()  # its browser has gone
+        assert not animating()
+    finally:
+        _OPEN.discard(e)
