@@ -232,16 +232,17 @@ _resources.use_cdn = _template_base.use_cdn = lambda: False
 _resources._panel_use_mathjax = lambda roots: False
 SYSTEM_FONT = "system-ui, -apple-system, 'Segoe UI', Roboto, 'Helvetica Neue', Arial, sans-serif"
 
-#: below 760 px (phones) the sidebar goes above the main area: one column,
-#: and the page scrolls as one (the template gives the sidebar and the main
-#: area a scroll region each, one screen high: on a phone the sidebar's
-#: controls were cut off below the first screen, in a region of their own)
+#: below 760 px (phones) one column, the main area first (the playback bar and
+#: the plots on the first screen; the sidebar's ~1,140 px of controls came first
+#: and the plots only after them), and the page scrolls as one (the template
+#: gives the sidebar and the main area a scroll region each, one screen high: on
+#: a phone the sidebar's controls were cut off below the first screen)
 PHONE_CSS = """
 @media (max-width: 760px) {
   body { overflow-y: auto; }
   #content { flex-direction: column; height: auto; }
   #sidebar { min-width: 100%; max-width: 100%; box-sizing: border-box; height: auto; overflow-y: visible; }
-  #main { width: 100%; min-width: 0; box-sizing: border-box; height: auto; overflow-y: visible; }
+  #main { width: 100%; min-width: 0; box-sizing: border-box; height: auto; overflow-y: visible; order: -1; }
   #header .title { font-size: 17px; white-space: nowrap; overflow: hidden; text-overflow: ellipsis;
                    min-width: 0; flex: 1 1 auto; }
 }

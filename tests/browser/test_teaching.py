@@ -23,6 +23,7 @@ MODAL_SHOWN = """() => { const m = document.getElementById('pn-Modal');
 SIZES = [(1280, 720), (1920, 1080), (390, 844)]
 REGIONS = """() => { const s = document.getElementById('sidebar'), m = document.getElementById('main');
   return {sidebar: [s.scrollHeight, s.clientHeight], main: [m.scrollWidth, m.clientWidth],
+          sidebar_top: s.getBoundingClientRect().top,
           page: [document.scrollingElement.scrollHeight, window.innerHeight]}; }"""
 
 
@@ -48,6 +49,9 @@ def test_the_page_fits_the_screen(browser, guarded, server, tmp_path, width, hei
         assert regions["main"][0] <= regions["main"][1] + 1, regions
         if width == 390:
             assert len(lefts) == 1  # one column
+            # the plots first: the density profile starts on the first screen, above the controls
+            assert figs["density ρ"][1] < height and figs["gauge velocities u(t)"][1] < regions["sidebar_top"], \
+                (figs, regions)
             # the page scrolls as one: the sidebar's controls are not cut off in a
             # one-screen region of their own, and its last control is reached by scrolling
             assert regions["sidebar"][0] <= regions["sidebar"][1] + 1, regions
