@@ -116,6 +116,13 @@ def server_log(proc):
 _POOL_LINE = re.compile(r"page pool: .*?(\d+) of (\d+) ready")
 
 
+def cpu_seconds(pid):
+    """CPU seconds (user + system) process ``pid`` has used."""
+    with open(f"/proc/{pid}/stat") as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
 def pool_state(proc):
     """(ready, size) of the process's page pool (app.pool) from its log; None before its first line."""
     lines = _POOL_LINE.findall(server_log(proc))

@@ -47,6 +47,24 @@ IDLE_S = 3.0
 LATE_S = 0.05  # a fill callback this late means the loop still has work queued
 
 
+def patch_css(doc):
+    """Panel's rewrite of the page's stylesheet URLs (its CDN's to this server's), which
+    it does when it renders the page's HTML (panel.io.server.server_html_page_for_session,
+    the visitor's GET): done at build, the pooled document is already the one the
+    visitor gets, and so is its snapshot. Without it the snapshot kept the CDN's URLs,
+    and a browser of a pooled page asked the internet for Panel's 16 stylesheets."""
+    from bokeh.settings import settings
+    from panel.io.resources import CDN_DIST, LOCAL_DIST, patch_model_css
+    from panel.io.state import set_curdoc, state
+    if settings.resources(default="server") in ("server", "server-dev"):  # as Bokeh's server
+        with set_curdoc(doc):
+            dist_url = f"{state.rel_path}/{LOCAL_DIST}" if state.rel_path else LOCAL_DIST
+    else:
+        dist_url = CDN_DIST
+    for root in doc.roots:
+        patch_model_css(root, dist_url=dist_url)
+
+
 def pool_size():
     """SPH1D_PAGE_POOL, the pages kept per process (0 turns the pool off)."""
     value = os.environ.get("SPH1D_PAGE_POOL", "16")
@@ -130,6 +148,7 @@ class PagePool:
             log.error("sph1d page pool: the app failed to build a page; pool off")
             return None
         self.built += 1
+        patch_css(doc)
         snapshot.take(doc)  # its websocket's first reply, serialised now (app.snapshot)
         return doc
 

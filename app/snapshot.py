@@ -9,8 +9,11 @@ while the server is idle, so it is serialised then too (``take``), and the
 first reply sends that, provided the document has not changed since: any
 change (a model's property, a stream into a data source, a root, the title)
 drops the snapshot through the document's own change callbacks, and a document
-inside a ``hold`` (changed, events not yet sent) is serialised anew. A
-snapshot is used once; every later pull is serialised as Bokeh does.
+inside a ``hold`` (changed, events not yet sent) or whose stylesheets' URLs have
+changed (Panel rewrites them in a page's GET with no event) is serialised anew.
+So the pool applies Panel's rewrite when it builds the page (app.pool), and the
+GET then changes nothing. A snapshot is used once; every later pull is
+serialised as Bokeh does.
 """
 
 import logging
@@ -21,20 +24,30 @@ _ATTR = "_sph1d_snapshot"
 
 
 class _Snapshot:
-    __slots__ = ("serialized", "valid", "__weakref__")
+    __slots__ = ("serialized", "valid", "sheets", "__weakref__")
 
-    def __init__(self, serialized):
+    def __init__(self, serialized, sheets):
         self.serialized = serialized
         self.valid = True
+        self.sheets = sheets  # [(ImportedStyleSheet, its url)]
+
+    def current(self, doc):
+        """Still the document: no change event, no hold, and the stylesheets' URLs as
+        taken (Panel rewrites them when it renders a page's HTML, with the events of
+        the rewrite discarded: panel.io.resources.patch_model_css)."""
+        return self.valid and doc.callbacks.hold_value is None and all(m.url == u for m, u in self.sheets)
 
     def drop(self, event):  # a document change callback: (event)
-        self.valid = False
+        if type(event).__name__ not in ("SessionCallbackAdded", "SessionCallbackRemoved"):
+            self.valid = False  # (a callback queued or removed is no change of the models)
 
 
 def take(doc):
     """Serialise ``doc`` now; the next pull of it sends this unless it changes first."""
+    from bokeh.models import ImportedStyleSheet
     release(doc)
-    snap = _Snapshot(doc.to_json())
+    sheets = [(m, m.url) for m in doc.models if isinstance(m, ImportedStyleSheet)]
+    snap = _Snapshot(doc.to_json(), sheets)
     doc.on_change(snap.drop)
     setattr(doc, _ATTR, snap)
 
@@ -55,8 +68,7 @@ def pop(doc):
     if snap is None:
         return None
     release(doc)
-    held = doc.callbacks.hold_value is not None
-    return snap.serialized if snap.valid and not held else None
+    return snap.serialized if snap.current(doc) else None
 
 
 STATS = {"sent": 0, "stale": 0}

@@ -249,6 +249,12 @@ PHONE_CSS = """
 """
 
 
+#: NO_BUSY: the template's busy indicator follows Panel's process-wide ``state.busy``,
+#: which any session's browser event flips: every visitor's spinner turned with
+#: anyone's slider, each flip was a message to every open page, and a pooled page
+#: (app.pool) queued 4 callbacks per visitor until it was handed out. The status
+#: line says what runs; the template gets no busy indicator.
+
 #: an inline checkbox group wraps its boxes (the six case names are 690 px wide in one line)
 WRAP_CSS = ":host .bk-input-group { flex-wrap: wrap; }"
 
@@ -260,7 +266,8 @@ def build_page(explorer):
     template = pn.template.FastListTemplate(
         title="sph1d · shock waves in layered materials", sidebar_width=SIDEBAR_WIDTH, theme_toggle=True,
         header_background="#1f3a5f", accent_base_color="#1f77b4", main_layout=None,
-        modal=[pn.pane.Markdown(HELP)], raw_css=[PHONE_CSS], font=SYSTEM_FONT, font_url="")
+        modal=[pn.pane.Markdown(HELP)], raw_css=[PHONE_CSS], font=SYSTEM_FONT, font_url="",
+        busy_indicator=None)  # Panel's is process-wide (see NO_BUSY)
     grid = pn.FlexBox(*(cell(figs[q]) for q in ("rho", "p", "u")), cell(live.gauge_figure), flex_wrap="wrap",
                       sizing_mode="stretch_width", css_classes=["sph1d-profiles"])
     extra = pn.FlexBox(cell(live.pu_figure), live.twin_pane, flex_wrap="wrap", sizing_mode="stretch_width")

@@ -29,7 +29,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "server")
 
 from app import visitors  # noqa: E402
 from app.cluster import start_cluster  # noqa: E402
-from app.devserver import free_port, pool_state, start_server, stop_server, wait_pool_full  # noqa: E402
+from app.devserver import cpu_seconds, free_port, pool_state, start_server, stop_server, wait_pool_full  # noqa: E402
 from liveness import LivenessProbe  # noqa: E402
 
 # the first frame on the screen: the particles' data in the page and every view rendered
@@ -113,9 +113,13 @@ def main():
         print(f"  ({pools_full()})")
         probe = LivenessProbe(url)
         probe.start()
+        cpu = sum(cpu_seconds(p) for p in pids)
         room = visitors.run_crowd(url, 30, 3.0)
+        cpu = sum(cpu_seconds(p) for p in pids) - cpu
         probe.stop()
         report("30 visitors within 3 s", room, probe)
+        print(f"  server CPU for them: {cpu:.2f} s in all, {1000 * cpu / 30:.0f} ms per visitor "
+              f"(page, websocket, document; /liveness meanwhile)")
         if not args.skip_arrivals:
             time.sleep(20)  # the room's sessions are destroyed
             print(f"  ({pools_full()}; ready pages per process: {[pool_state(p) for p in procs]})")

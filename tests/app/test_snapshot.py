@@ -106,3 +106,24 @@ def test_a_document_without_a_snapshot_is_left_to_bokeh(page):
     stats = dict(snapshot.STATS)
     msg = _reply(doc)
     assert msg.content["doc"]["title"] == doc.title and snapshot.STATS == stats
+
+
+def test_a_callback_queued_on_the_page_is_no_change(page):
+    doc, _ = page
+    snapshot.take(doc)
+    taken = doc._sph1d_snapshot.serialized
+    doc.add_next_tick_callback(lambda: None)  # queued, not run: the models are as serialised
+    assert _reply(doc).content["doc"] is taken.content
+
+
+def test_another_sessions_busy_state_does_not_reach_the_page(page):
+    """Panel's state.busy is process-wide; a template busy indicator followed it, so every
+    page (and every pooled one, as queued callbacks) changed with any session's event."""
+    doc, _ = page
+    changes = []
+    doc.on_change(changes.append)
+    from panel.util import edit_readonly
+    for busy in (True, False):  # as Panel flips it around any session's browser event
+        with edit_readonly(pn.state):
+            pn.state.busy = busy
+    assert changes == [] and len(doc.session_callbacks) == 0

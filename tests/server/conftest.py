@@ -5,7 +5,8 @@ import time
 
 import pytest
 
-from app.devserver import free_port, pool_events, pool_state, split_cpus, start_server, stop_server, wait_pool_full
+from app.devserver import (cpu_seconds, free_port, pool_events, pool_state, server_log, split_cpus, start_server,
+                           stop_server, wait_pool_full)
 from liveness import LivenessProbe
 
 
@@ -42,9 +43,11 @@ class Served:
         raise RuntimeError("no VmRSS")
 
     def cpu_seconds(self):
-        with open(f"/proc/{self.proc.pid}/stat") as f:
-            fields = f.read().rsplit(")", 1)[1].split()
-        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+        return cpu_seconds(self.proc.pid)
+
+    def log(self):
+        """What the server has written (its log file)."""
+        return server_log(self.proc)
 
     def steady_threads(self, hold=2.5, timeout=20.0):
         """The thread count once it has not changed for ``hold`` seconds."""

@@ -91,3 +91,8 @@ def test_a_pooled_page_plays_its_run_to_the_end_in_chromium(pooled, page):
     final = solver.simulate(dataclasses.replace(cfg, alpha_rho=0.5), keep_frames=False).final
     np.testing.assert_allclose(profile(page)["p"], final.p, rtol=1e-9, atol=1e-12)
     assert_clean(page)
+    # its stylesheets are this server's: the document its websocket got, serialised at
+    # build (app.snapshot), had Panel's rewrite of their URLs done (app.pool.patch_css);
+    # without it the page asked the internet for Panel's 16 stylesheets
+    assert page.blocked == []
+    assert "sent as built" in pooled.log()
