@@ -63,6 +63,21 @@ def patch_css(doc):
         dist_url = CDN_DIST
     for root in doc.roots:
         patch_model_css(root, dist_url=dist_url)
+    doc._sph1d_css = dist_url
+
+
+def _skip_done_css(original):
+    """Panel's patch_model_css as its page GET calls it, without the walk over every
+    model of a pooled page that patch_css did at build and that has not changed since
+    (app.snapshot): the rewrite would find nothing to do, and the walk was ~34 ms of a
+    pooled visitor's ~40 ms GET (py-spy, the room)."""
+    def patch_model_css(root, dist_url):
+        doc = root.document
+        if doc is not None and getattr(doc, "_sph1d_css", None) == dist_url and snapshot.unchanged(doc):
+            return
+        return original(root, dist_url=dist_url)
+    patch_model_css._sph1d_original = original
+    return patch_model_css
 
 
 def pool_size():
@@ -246,6 +261,8 @@ def install():
         return await original_create(self, session_id, request, token)
 
     snapshot.install()
+    import panel.io.server as panel_server
+    panel_server.patch_model_css = _skip_done_css(panel_server.patch_model_css)
     ApplicationContext.__init__ = __init__
     ApplicationContext.create_session_if_needed = create_session_if_needed
     ApplicationContext._sph1d_pool = True

@@ -62,6 +62,12 @@ def release(doc):
             pass
 
 
+def unchanged(doc):
+    """True while ``doc`` has a snapshot that still equals it (see _Snapshot.current)."""
+    snap = doc.__dict__.get(_ATTR)
+    return snap is not None and snap.current(doc)
+
+
 def pop(doc):
     """The snapshot's Serialized if it still equals the document, else None; once."""
     snap = doc.__dict__.get(_ATTR)

@@ -127,3 +127,32 @@ def test_another_sessions_busy_state_does_not_reach_the_page(page):
         with edit_readonly(pn.state):
             pn.state.busy = busy
     assert changes == [] and len(doc.session_callbacks) == 0
+
+
+def test_a_pooled_pages_get_skips_panels_stylesheet_walk_only_while_it_is_unchanged(page, monkeypatch):
+    """app.pool.patch_css rewrites the stylesheets at build; the page's GET then skips
+    Panel's walk over every model, but not once the page has changed (a new model may
+    carry Panel's CDN URLs)."""
+    from bokeh.models import ImportedStyleSheet
+    from panel.io.resources import CDN_DIST, LOCAL_DIST
+    from app import pool
+    doc, e = page
+    walks = []
+    patch = pool._skip_done_css(lambda root, dist_url: walks.append(root))
+    sheets = [m for m in doc.models if isinstance(m, ImportedStyleSheet)]
+    assert any(m.url.startswith(CDN_DIST) for m in sheets)  # Panel's own, until a page's GET
+    pool.patch_css(doc)
+    assert sheets and not any(m.url.startswith(CDN_DIST) for m in sheets)
+    assert all(m.url.startswith(LOCAL_DIST) for m in sheets if m.url.startswith(("http", "static")))
+    snapshot.take(doc)
+    for root in doc.roots:
+        patch(root, dist_url=LOCAL_DIST)
+    assert walks == []
+    for root in doc.roots:
+        patch(root, dist_url="other/" + LOCAL_DIST)  # another prefix: Panel's rewrite runs
+    assert len(walks) == len(doc.roots)
+    with set_curdoc(doc):
+        _title(e)  # changed: Panel's rewrite runs again
+    for root in doc.roots:
+        patch(root, dist_url=LOCAL_DIST)
+    assert len(walks) == 2 * len(doc.roots)
