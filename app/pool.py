@@ -27,7 +27,11 @@ Refilling waits until
   pages built while the closed ones were still garbage took new memory, and
   after 100 visitors one process kept 94-169 MB more than before them. Open
   pages that do not play do not hold it back: a teacher's page may stay open all day.
-Then it builds back to back, one page per turn of the loop.
+Then it builds one page every ``GAP_S`` after the last. Back to back (one build per
+turn of the loop) starved every coroutine of more than one step: a slider moved
+during the fill waited 8.7-10.4 s for its new run's first frame (0.2-0.4 s without
+the pool; benchmarks/app_latency.py), since each step of handling the browser's
+message waited for a build. With the gap they run between two builds.
 """
 
 import logging
@@ -45,6 +49,7 @@ APP_URL = "/explorer"
 POOLED_ID = "sph1d-pooled-page"  # the session id a pooled document is built with
 IDLE_S = 3.0
 LATE_S = 0.05  # a fill callback this late means the loop still has work queued
+GAP_S = 0.3  # between two builds: the loop runs everything else at full speed meanwhile
 
 
 def patch_css(doc):
@@ -134,7 +139,7 @@ class PagePool:
         self.docs.append(doc)
         log.info("page pool: %d of %d ready (%d built, %d handed out)",
                  len(self.docs), self.size, self.built, self.served)
-        self.schedule(0.0)
+        self.schedule(GAP_S)
 
     @staticmethod
     def _pages_animating():

@@ -54,11 +54,19 @@ CURRENT = "current settings"
 _MATERIAL_CHOICES = ["custom"] + list(MATERIALS)
 
 
+#: a shown page counts as in use this long after it last played or was touched
+ACTIVE_S = 10.0
+
+
 def animating():
-    """True while a page shown in a browser plays its run (the run may still be computing).
-    app.pool builds no page meanwhile: a build holds the event loop for ~0.5 s, and
-    that page's playback froze for 0.6-1.7 s, 3 s after each visitor came."""
-    return any(e.playing for e in list(_OPEN))
+    """True while a page shown in a browser plays its run (the run may still be
+    computing), or played or was touched (a key, a step, the time slider) within
+    ACTIVE_S. app.pool builds no page meanwhile: a build holds the event loop for
+    ~0.5 s; that page's playback froze for 0.6-1.7 s, 3 s after each visitor came,
+    and a slider moved just after a playback waited for the build in progress
+    (median 0.74 s against 0.24 s without the pool; benchmarks/app_latency.py)."""
+    now = time.monotonic()
+    return any(e.playing or now - e._active_at < ACTIVE_S for e in list(_OPEN))
 
 
 def _rho0(default):
@@ -165,6 +173,7 @@ class Explorer(param.Parameterized):
         self._periodic = None
         self._ticking = False
         self._last_tick = None
+        self._active_at = -ACTIVE_S  # when the page last played or was touched (animating)
         self._frame_index = -1
         self._sent_frames = 0
         self._notified = set()
@@ -385,6 +394,8 @@ class Explorer(param.Parameterized):
             return
         wall = 0.0 if self._last_tick is None else min(now - self._last_tick, 0.25)
         self._last_tick = now
+        if self.playing:
+            self._active_at = time.monotonic()
         # No hold around the tick: a plain doc.hold() lost Panel's widget updates
         # with many sessions (Panel 1.9 writes them straight to the socket), and
         # Panel 1.10's pn.io.hold() writes the browser's own slider changes, taken
@@ -510,6 +521,7 @@ class Explorer(param.Parameterized):
     def _on_scrub(self):
         if self._ticking:
             return
+        self._active_at = time.monotonic()
         self.playing = False
         if self._record is not None:
             self._show(self._record, self.time)
@@ -542,6 +554,7 @@ class Explorer(param.Parameterized):
 
     def step(self, frames):
         """Pause and move the playhead exactly ``frames`` frames (of the run's frame_dt)."""
+        self._active_at = time.monotonic()
         rec = self._record
         self.playing = False
         if rec is None or not rec.frames:
@@ -556,6 +569,7 @@ class Explorer(param.Parameterized):
 
     def on_key(self, press):
         """A keyboard shortcut from the page (app.keys): 'space', 'right', 'left'."""
+        self._active_at = time.monotonic()
         key = press.split(":", 1)[0]
         if key == "space":
             if not self.playing and self._record is not None and self._record.frames \

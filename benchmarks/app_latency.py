@@ -1,7 +1,8 @@
 """Explorer responsiveness in a real browser (Debian chromium via Playwright).
 
 Prints, against a served app (panel serve, warmed):
-- page load -> first frame, and -> the whole al-glass-al gauge history (t = 0.75) in the page;
+- page load -> first frame in the page (frame 0 comes with the page's document), and
+  -> the whole al-glass-al gauge history (t = 0.75) in the page;
 - slider release -> first frame of the new run in the page (after warm-up; median, max of 8);
 - frames per second reaching the page during playback.
 Times are taken in the page (performance.now) from Bokeh ColumnDataSource change events.
@@ -23,6 +24,7 @@ HOOK = """() => {
   const models = Array.from(Bokeh.documents[0].all_models);
   const prof = models.find(m => m.type === 'ColumnDataSource' && 'p' in m.data && 'x' in m.data);
   const gauge = models.find(m => m.type === 'ColumnDataSource' && 'A' in m.data && 't' in m.data);
+  if (prof.data.p.length) window.__frames.push(performance.now());  // frame 0 came with the document
   prof.change.connect(() => window.__frames.push(performance.now()));
   const check = () => { if (window.__gauge_done === null && gauge.data.t.length >= 7501) window.__gauge_done = performance.now(); };
   gauge.change.connect(check); gauge.streaming.connect(check); check();
@@ -47,7 +49,7 @@ def main():
             first = page.evaluate("() => window.__frames[0]")
             full = page.evaluate("() => window.__gauge_done")
             page.wait_for_function(TITLE_AT, arg="t = 0.7500", timeout=60000)
-            frames = page.evaluate("() => window.__frames")
+            frames = page.evaluate("() => window.__frames")[1:]  # the playback: the new frames after frame 0
             span = (frames[-1] - frames[0]) / 1000
             fps = (len(frames) - 1) / span
             print(f"page load -> first frame in the page       : {first:7.0f} ms")

@@ -87,10 +87,11 @@ def test_no_page_is_built_while_a_shown_page_plays(monkeypatch):
     monkeypatch.setattr(app.state, "animating", lambda: False)  # the run has played to its end
     p._due = time.monotonic()
     p._fill()
-    assert p.built == 1 and len(p.docs) == 1 and later == [0.5, 0.0]  # then back to back
+    assert p.built == 1 and len(p.docs) == 1 and later == [0.5, pool.GAP_S]  # then one every GAP_S
 
 
-def test_animating_means_a_shown_page_is_playing(explorer_factory):
+def test_animating_means_a_shown_page_is_playing_or_was_just_used(explorer_factory):
+    import app.state as app_state
     from app.state import _OPEN, animating
     e = explorer_factory(preset="test-case")
     _OPEN.add(e)  # shown in a browser (its "document ready")
@@ -99,7 +100,14 @@ def test_animating_means_a_shown_page_is_playing(explorer_factory):
         assert animating()
         e.playing = False
         assert not animating()
+        e.step(1)  # touched: in use for ACTIVE_S more
+        assert animating()
+        e._active_at -= app_state.ACTIVE_S
+        assert not animating()
         e.playing = True
+        e.tick()  # a tick while it plays marks it in use too
+        e.playing = False
+        assert animating()
         e.close()  # its browser has gone
         assert not animating()
     finally:
