@@ -19,9 +19,9 @@ Refilling waits until
 - no session has been created for ``IDLE_S``, and the loop runs its callbacks on
   time (a build holds the loop for ~0.5 s; started while the last visitors'
   documents were still queued, it made them wait);
-- no page shown in a browser is playing its run (a build froze its animation for
-  0.6-1.7 s, 3 s after each visitor came); a page that has played to its end, or
-  was paused, does not hold the refill back;
+- no page shown in a browser plays its run, or played or was used in the last
+  app.state.ACTIVE_S (a build froze a first playback for 0.6-1.7 s, 3 s after each
+  visitor came); a page left alone that long does not hold the refill back;
 - no session is waiting to be destroyed (a page whose browser has left) and the
   memory of destroyed ones has been given back (app.page.release_memory_soon):
   pages built while the closed ones were still garbage took new memory, and
@@ -81,7 +81,6 @@ def _skip_done_css(original):
         if doc is not None and getattr(doc, "_sph1d_css", None) == dist_url and snapshot.unchanged(doc):
             return
         return original(root, dist_url=dist_url)
-    patch_model_css._sph1d_original = original
     return patch_model_css
 
 

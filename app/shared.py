@@ -69,6 +69,13 @@ class SharedRuns:
         return self._known
 
     # ----- the explorer's runs --------------------------------------------------
+    def has(self, config):
+        """True if the run of ``config`` is stored (run() would give a record)."""
+        if not self.enabled:
+            return False
+        with self._lock:
+            return config in self._runs
+
     def run(self, config):
         """A new RunRecord of this session for ``config`` if the run is stored, else None."""
         if not self.enabled:

@@ -301,7 +301,7 @@ class Explorer(param.Parameterized):
         the ``--warm`` session) costs the event loop nothing after its build."""
         if self._periodic is None and not self._closed:
             cfg = self._safe_config()
-            if cfg is not None and SHARED.run(cfg) is not None:
+            if cfg is not None and SHARED.has(cfg):
                 self.start()  # a stored run: set up now, inside the page's build,
                 self._tick_run(0.0)  # and its first frame drawn: the page arrives with it
             else:

@@ -1,6 +1,8 @@
 """What makes a page cheap for a class, without a browser: runs computed once per
 process and shared, parts of the page built only when shown."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from bokeh.document import Document
@@ -144,10 +146,13 @@ def test_a_stored_first_run_is_set_up_and_drawn_inside_the_pages_build(explorer_
 
     doc = Document()
     doc._session_context = lambda: Context()
+    assert shared.has(kept.config) and not shared.has(replace(kept.config, alpha_rho=0.41))
     with set_curdoc(doc):
         e = Explorer(preset="test-case")
+        last_id = next(Runner._ids)
         e.attach()
     try:
+        assert e._record.run_id == last_id + 1  # one record made for it, none thrown away
         assert [cb for cb in doc.session_callbacks if type(cb).__name__ == "TimeoutCallback"] == []
         assert e._started and e._record.stored and e.playing and e.time == 0.0
         np.testing.assert_array_equal(e.live.particles.data["p"], kept.frames[0].p)
