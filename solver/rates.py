@@ -79,12 +79,17 @@ def viscosity_ij(alpha_u, beta_u, x_ij, u_ij, h_ij, rho_ij, c_ij, inv_den):
 
 @jit
 def pair_reciprocals(x_ij, h_ij, c_ij):
-    """(1/h_ij, 1/viscosity_den, 1/c_ij) from one division: a vector
-    division costs as much as ~10 multiplications, and a pair needs three.
-    All three factors are > 0 and of order 1e-8..1, far from overflow."""
+    """(1/h_ij, 1/viscosity_den, 1/c_ij) from two divisions, not three: a vector
+    division costs as much as ~10 multiplications. 1/h_ij has one of its own,
+    because the kernel's exp waits for it: the loop is bound by the latency of
+    one pair's chain of dependent operations, which the out-of-order core overlaps
+    for only about two iterations of four pairs. Taken from one division with the
+    others (the earlier form), it waited ~16 cycles longer: the sweep took
+    5.8-7.5 ns per pair slot against 5.2-6.8 (AMD EPYC, Zen 3, 2026-12-17). All
+    factors are > 0 and of order 1e-8..1, far from overflow."""
     den = viscosity_den(x_ij, h_ij)
-    r = 1.0 / (h_ij * den * c_ij)
-    return r * den * c_ij, r * h_ij * c_ij, r * h_ij * den
+    r = 1.0 / (den * c_ij)
+    return 1.0 / h_ij, r * c_ij, r * den
 
 
 def _make_sweep(pair_kernel):
@@ -152,17 +157,16 @@ def offset_ranges(x, h, cutoff, low, off, lo, hi):
     cut-off, x_j - x_i < cutoff (h_i + h_j)/2, and for each k <= K the range
     lo[k] <= i < hi[k] of the i that have such a pair at offset k or more
     (the sweep of offset k skips the rest: offsets above the bulk's occur
-    only near interfaces, where h jumps). O(N + K). ``low``, ``off``, ``lo``
-    and ``hi`` are scratch arrays of N entries.
+    only near interfaces, where h jumps). ``low``, ``off``, ``lo`` and ``hi``
+    are scratch arrays of N entries.
 
     The condition reads a_j < b_i with a_j = x_j - cutoff h_j/2 and
-    b_i = x_i + cutoff h_i/2. The suffix minimum low_j = min(a_j, a_j+1, ...)
-    is non-decreasing, so the last j with a_j < b_i is the last j with
-    low_j < b_i; a pointer walks to it from the previous particle's. Where a
-    increases everywhere (unless h jumps by about half a spacing between
-    neighbours), low = a. b is
-    widened by 1e-9 relative: a range may then include an empty slot (it is
-    masked), never miss a pair.
+    b_i = x_i + cutoff h_i/2, b widened by 1e-9 relative: a range may then
+    include an empty slot (it is masked), never miss a pair. Where a increases
+    everywhere (unless h jumps by about half a spacing between neighbours),
+    i has a pair at offset k exactly when it has one at any offset >= k, and
+    ``_ranges_increasing`` finds the ranges with one vectorised pass per
+    offset; else ``_ranges_walk`` does, in O(N + K).
     """
     n = x.shape[0]
     falls = 0
@@ -170,25 +174,57 @@ def offset_ranges(x, h, cutoff, low, off, lo, hi):
         low[j] = x[j] - 0.5 * cutoff * h[j]
     for j in range(n - 1):
         falls += 0 if low[j + 1] > low[j] else 1
-    if falls:  # the sequential scan (1.2 us at N = 440) only where a falls somewhere
-        for j in range(n - 2, -1, -1):
-            low[j] = min(low[j], low[j + 1])
+    for i in range(n):
+        off[i] = x[i] + 0.5 * cutoff * h[i] * (1.0 + 1e-9)
+    if falls:
+        return _ranges_walk(low, off, lo, hi)
+    return _ranges_increasing(low, off, lo, hi)
+
+
+@jit
+def _ranges_increasing(a, b, lo, hi):
+    """offset_ranges where a increases: for k = 1, 2, ... the first and the last i
+    with a_(i+k) < b_i, until an offset has none (then no larger one has any).
+    A pass is a branch-free loop (min/max reductions, vectorised): 0.4 us for the
+    7 offsets of N = 440, where the walk's data-dependent branches took 1.5 us."""
+    n = a.shape[0]
+    for k in range(1, n):
+        a_k = a[k:]  # a view: the loads stay contiguous (no wraparound select)
+        first, last = n, -1
+        for i in range(n - k):
+            inside = a_k[i] < b[i]
+            first = min(first, i if inside else n)
+            last = max(last, i if inside else -1)
+        if last < 0:
+            return k - 1
+        lo[k], hi[k] = first, last + 1
+    return n - 1
+
+
+@jit
+def _ranges_walk(low, b, lo, hi):
+    """offset_ranges for any a (``low`` holds a, ``b`` holds b; both are overwritten).
+    The suffix minimum low_j = min(a_j, a_j+1, ...) is non-decreasing, so the last j
+    with a_j < b_i is the last j with low_j < b_i; a pointer walks to it from the
+    previous particle's."""
+    n = low.shape[0]
+    for j in range(n - 2, -1, -1):
+        low[j] = min(low[j], low[j + 1])
     k_max = 0
     j = 0
     for i in range(n):
-        b = x[i] + 0.5 * cutoff * h[i] * (1.0 + 1e-9)
-        while j + 1 < n and low[j + 1] < b:
+        while j + 1 < n and low[j + 1] < b[i]:
             j += 1
-        while j > 0 and low[j] >= b:
+        while j > 0 and low[j] >= b[i]:
             j -= 1
         # i's largest offset is j - i: the first i to reach a new offset opens its range
         while k_max < j - i:
             k_max += 1
             lo[k_max] = i
-        off[i] = j - i
+        b[i] = j - i  # b_i is read only here: its slot now holds i's largest offset
     k = 0
     for i in range(n - 1, -1, -1):
-        while k < off[i]:
+        while k < b[i]:
             k += 1
             hi[k] = i + 1
     return k_max

@@ -9,12 +9,12 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import solver
 from solver.kernels import KERNELS, PAIR_KERNELS, exp_neg, w_dw
-from solver.rates import compute_rates, offset_ranges
+from solver.rates import _ranges_increasing, _ranges_walk, compute_rates, offset_ranges
 from solver.rates_scalar import compute_rates_scalar
 from solver.setup import initial_particles
 
@@ -145,3 +145,23 @@ def test_offset_ranges_cover_every_pair_inside_the_cutoff(n, seed, jump, cutoff)
     for a, b in zip(i[inside], j[inside]):
         k = b - a
         assert lo[k] <= a < hi[k]
+
+
+@settings(max_examples=200, deadline=None)
+@given(n=st.integers(2, 80), seed=st.integers(0, 2**32 - 1), jump=st.floats(0.0, 0.3),
+       cutoff=st.sampled_from([2.0, 4.0, 6.0]))
+def test_both_range_finders_give_the_same_ranges_where_a_increases(n, seed, jump, cutoff):
+    """The vectorised finder (a_j = x_j - cutoff h_j / 2 increasing) and the walk (any a)
+    return the same K and the same tight ranges: the sweeps visit the same slots."""
+    rng = np.random.default_rng(seed)
+    x = np.cumsum(rng.uniform(0.5, 1.0, n))
+    h = rng.uniform(1.0 - jump, 1.0 + jump, n)
+    a = x - 0.5 * cutoff * h
+    assume(np.all(np.diff(a) > 0))
+    b = x + 0.5 * cutoff * h * (1.0 + 1e-9)
+    got = [np.zeros(n, dtype=np.int64) for _ in range(4)]
+    k_fast = _ranges_increasing(a.copy(), b.copy(), got[0], got[1])
+    k_walk = _ranges_walk(a.copy(), b.copy(), got[2], got[3])
+    assert k_fast == k_walk
+    assert np.array_equal(got[0][1:k_fast + 1], got[2][1:k_walk + 1])
+    assert np.array_equal(got[1][1:k_fast + 1], got[3][1:k_walk + 1])
