@@ -8,7 +8,11 @@ the process that built the page (else that process builds the whole page a
 second time, from the session token): nginx answers each page with a cookie
 naming the process that served it, and sends the page's websocket there.
 nginx also serves Bokeh's and Panel's static files itself (when its workers may
-read them), so a new browser's ~5 MB of JavaScript costs the app processes nothing.
+read them), so a new browser's ~4 MB of JavaScript and CSS costs the app processes
+nothing, and sends the big ones gzipped from copies made at start (``precompress``):
+1.0 MB goes over the network per new browser instead of 3.95 MB (a class of 30 on
+one Wi-Fi: 31 MB, not 119). Each process keeps ``app.pool.pages_per_process`` pages
+built ahead.
 
 Why not ``panel serve --num-procs N``: its children share one listening
 socket, so a page and its websocket land in different processes as often as
@@ -30,6 +34,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from . import pool
 from .devserver import await_liveness, free_port, serve_args, start_server, stop_server
 
 COOKIE = "sph1d_replica"
@@ -41,6 +46,43 @@ def _static_dirs():
     import panel
     return [("/static/extensions/panel/", Path(panel.__file__).parent / "dist"),
             ("/static/", Path(bokeh.__file__).parent / "server" / "static")]
+
+
+#: the static files a new browser downloads that are worth compressing (~3.8 MB of the
+#: page's JavaScript and CSS), by URL prefix, as globs in that prefix's folder
+GZIP_GLOBS = {"/static/extensions/panel/": ("panel.min.js", "bundled/@microsoft/fast-components@*/dist/fast-components.js",
+                                            "bundled/font-awesome/css/all.min.css",
+                                            "bundled/reactiveesm/es-module-shims@*/dist/es-module-shims.min.js"),
+              "/static/": ("js/bokeh.min.js", "js/bokeh-widgets.min.js", "js/bokeh-tables.min.js",
+                           "js/bokeh-gl.min.js")}
+GZIP_MIN_BYTES = 20_000
+
+
+def precompress(run_dir):
+    """gzip copies of the page's big static files under ``run_dir``/gz, each beside a
+    link to its original: {URL path: that link}. nginx serves the copy (gzip_static)
+    to a browser that accepts gzip, the original to one that does not. Compressed
+    once when the cluster starts (~1 s), not per visitor: on the fly, nginx's one
+    worker spent ~0.1 s of CPU per new browser, 3 s for a room of 30."""
+    import gzip
+    out = {}
+    for prefix, folder in _static_dirs():
+        for pattern in GZIP_GLOBS.get(prefix, ()):
+            for src in sorted(Path(folder).glob(pattern)):
+                if src.stat().st_size < GZIP_MIN_BYTES:
+                    continue
+                url = prefix + src.relative_to(folder).as_posix()
+                if url in out:
+                    continue
+                link = Path(run_dir) / "gz" / url.lstrip("/")
+                link.parent.mkdir(parents=True, exist_ok=True)
+                link.symlink_to(src.resolve())
+                with gzip.open(f"{link}.gz", "wb", compresslevel=6) as z:
+                    z.write(src.read_bytes())
+                out[url] = link
+    for d in [Path(run_dir) / "gz", *(Path(run_dir) / "gz").rglob("*")]:
+        d.chmod(0o755 if d.is_dir() else 0o644) if not d.is_symlink() else None
+    return out
 
 
 def _world_readable(folder):
@@ -55,7 +97,8 @@ def _world_readable(folder):
     return True
 
 
-def nginx_config(backends, listen, run_dir=None, static=True, worker_user=None, tls=None, comment=""):
+def nginx_config(backends, listen, run_dir=None, static=True, worker_user=None, tls=None, comment="",
+                 gzipped=None):
     """nginx.conf text: ``listen`` ("host:port" or port) in front of ``backends`` ("host:port").
 
     Pages go to the backend with the fewest connections (least_conn); only pages do:
@@ -69,7 +112,9 @@ def nginx_config(backends, listen, run_dir=None, static=True, worker_user=None, 
     no other host). ``run_dir``: where nginx keeps its pid, logs and temp files
     (None: nginx's defaults, as in a container). ``tls``: (certificate, key) files:
     nginx ends TLS, and the replicas (``--use-xheaders``) see the visitor's scheme and
-    address in its X-Forwarded headers."""
+    address in its X-Forwarded headers. ``gzipped``: precompress()'s {URL path: file}
+    for the static files nginx serves itself. Static files from the apps (``static``
+    False: another machine has them) are compressed on the fly, at the fastest level."""
     servers = "\n".join(f"    server {b} max_fails=2 fail_timeout=5s;" for b in backends)
     sticky = "\n".join(f'    "~*^websocket:{b.replace(".", "[.]")}$" {b};' for b in backends)
     paths = ""
@@ -90,7 +135,13 @@ def nginx_config(backends, listen, run_dir=None, static=True, worker_user=None, 
 {proxy}
     }}"""
     if static and all(_world_readable(folder) for _, folder in _static_dirs()):
-        statics = "\n".join(f"""    location {prefix} {{
+        statics = "\n".join(f"""    location = {url} {{
+      alias {path};
+      gzip_static on;
+      gzip_vary on;
+      expires 1d;
+    }}""" for url, path in (gzipped or {}).items())
+        statics += "\n" + "\n".join(f"""    location {prefix} {{
       alias {folder}/;
       expires 1d;
       access_log off;
@@ -99,6 +150,12 @@ def nginx_config(backends, listen, run_dir=None, static=True, worker_user=None, 
         statics = f"""    location /static/ {{
       proxy_pass http://sph1d_other;
 {proxy}
+      gzip on;
+      gzip_comp_level 1;
+      gzip_proxied any;
+      gzip_vary on;
+      gzip_min_length 1024;
+      gzip_types application/javascript text/javascript text/css application/json image/svg+xml;
     }}"""
     statics = other + "\n" + statics
     head = [f"# {line}" for line in comment.splitlines()]
@@ -194,10 +251,12 @@ def start_cluster(port, procs=None, address="127.0.0.1", origins=None, cpus=None
     origins = origins or [f"localhost:{port}", f"127.0.0.1:{port}"]
     ports = [free_port() for _ in range(procs)]
     started = []
+    # the pages kept ready (app.pool): a lecture hall's in all, unless the caller set a size
+    pages = {} if "SPH1D_PAGE_POOL" in os.environ else {"SPH1D_PAGE_POOL": str(pool.pages_per_process(procs))}
     try:
         # all at once: each warms its kernels and stored runs (~10 s), in parallel
         for p in ports:
-            started.append(start_server(p, cpus=cpus, origins=origins, wait=False))
+            started.append(start_server(p, cpus=cpus, origins=origins, wait=False, env=pages))
         for proc in started:
             proc.wait_ready(timeout)
     except Exception:
@@ -209,7 +268,7 @@ def start_cluster(port, procs=None, address="127.0.0.1", origins=None, cpus=None
     conf = Path(run_dir) / "nginx.conf"
     user = "nobody nogroup" if os.geteuid() == 0 else None
     conf.write_text(nginx_config([f"127.0.0.1:{p}" for p in ports], f"{address}:{port}", run_dir,
-                                 worker_user=user))
+                                 worker_user=user, gzipped=precompress(run_dir)))
     proxy = subprocess.Popen([nginx, "-p", run_dir, "-c", str(conf), "-g", "daemon off;"],
                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     cluster = Cluster(started, proxy, run_dir, port)

@@ -51,7 +51,7 @@ def serve_args(origins, lifetime_ms=SESSION_LIFETIME_MS):
     return args
 
 
-def start_server(port, extra=(), timeout=120, cpus=None, origins=None, wait=True):
+def start_server(port, extra=(), timeout=120, cpus=None, origins=None, wait=True, env=None):
     """Serve app/explorer.py on 127.0.0.1:port; returns the Popen once /liveness answers.
 
     ``cpus``: CPU numbers to run the server on (Linux ``taskset``), so that a load
@@ -59,8 +59,9 @@ def start_server(port, extra=(), timeout=120, cpus=None, origins=None, wait=True
     applied (None: all). ``origins``: the host:port browsers use (behind a proxy,
     the proxy's). ``wait=False`` returns at once: call ``proc.wait_ready()``.
     The server's output goes to a file (``proc.log_path``), not to a pipe: a pipe
-    nobody reads fills up (64 KiB) and then blocks the server."""
-    env = dict(os.environ)
+    nobody reads fills up (64 KiB) and then blocks the server. ``env``: variables
+    added to this process's environment for the server's."""
+    env = {**os.environ, **(env or {})}
     env.setdefault("NUMBA_CACHE_DIR", str(ROOT / ".numba-cache"))
     env.setdefault("PYTHONMALLOC", "malloc")  # memory of closed pages can go back to the OS (app.page)
     origins = origins or [f"localhost:{port}", f"127.0.0.1:{port}"]
@@ -136,7 +137,7 @@ def pool_events(proc):
             "handed out": text.count("page pool: handed out a page")}
 
 
-def wait_pool_full(proc, timeout=90.0):
+def wait_pool_full(proc, timeout=300.0):
     """Wait until every page of the process's pool is built; returns (ready, size)."""
     end = time.time() + timeout
     state = pool_state(proc)

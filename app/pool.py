@@ -3,9 +3,16 @@
 A page costs ~0.5 s of the event loop to build (benchmarks/page_build.py), and
 Bokeh builds it inside the visitor's request: a class that opens the link in
 the same minute queues behind the builds. So each server process keeps up to
-``SPH1D_PAGE_POOL`` (default 16) documents of the default page, built by the
-app's own handlers while no visitor arrives, and a new session whose URL has
-no query (the link a teacher shares) gets one of them at once.
+``SPH1D_PAGE_POOL`` documents of the default page (``pages_per_process``: 100 pages
+in all, a lecture hall, split between ``make serve``'s processes; 50 in a process
+started alone), built by the app's own handlers while no visitor arrives, and a new
+session whose URL has no query (the link a teacher shares) gets one of them at once.
+
+Why 100 and not a class of 30: a page built on request costs its process 1.1-1.5 s
+on the 2-core AMD EPYC machine of 2026-12-17 (0.5 s on the Intel machine before), so
+two processes build at most ~1.5 pages per second; 100 visitors over 60 s (1.7 per
+second) outran that once 16 pooled pages per process were gone, and waited 21 s at
+the median, 53 s at worst. A pooled page costs ~4 MB.
 
 How: ``install()`` (from app/explorer.py's start-up block) wraps Bokeh's
 ``ApplicationContext.create_session_if_needed``. A pooled document is built
@@ -84,14 +91,24 @@ def _skip_done_css(original):
     return patch_model_css
 
 
+PAGES_IN_ALL = 100  # ready pages of a whole server (all its processes)
+ALONE = 50  # the pages of a process started on its own (``panel serve``, an image's replica)
+
+
+def pages_per_process(procs):
+    """The pool size ``make serve`` (app.cluster) gives each of its ``procs`` processes:
+    PAGES_IN_ALL split between them, 16 to 50 each."""
+    return min(ALONE, max(16, -(-PAGES_IN_ALL // max(1, procs))))
+
+
 def pool_size():
-    """SPH1D_PAGE_POOL, the pages kept per process (0 turns the pool off)."""
-    value = os.environ.get("SPH1D_PAGE_POOL", "16")
+    """SPH1D_PAGE_POOL, the pages kept per process (0 turns the pool off); ALONE if unset."""
+    value = os.environ.get("SPH1D_PAGE_POOL", str(ALONE))
     try:
         return max(0, int(value))
     except ValueError:
-        log.warning("SPH1D_PAGE_POOL=%r is not a whole number of pages: 16 are kept", value)
-        return 16
+        log.warning("SPH1D_PAGE_POOL=%r is not a whole number of pages: %d are kept", value, ALONE)
+        return ALONE
 
 
 class PagePool:

@@ -41,7 +41,7 @@ def test_a_query_another_path_or_an_empty_pool_goes_to_bokeh():
     assert not _pool(ready=0).wants(_request(), {})
 
 
-@pytest.mark.parametrize("value, size", [(None, 16), ("4", 4), ("0", 0), ("-3", 0), ("lots", 16)])
+@pytest.mark.parametrize("value, size", [(None, 50), ("4", 4), ("0", 0), ("-3", 0), ("lots", 50)])
 def test_the_pool_size_comes_from_sph1d_page_pool(monkeypatch, value, size):
     if value is None:
         monkeypatch.delenv("SPH1D_PAGE_POOL", raising=False)

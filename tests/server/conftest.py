@@ -69,7 +69,7 @@ class Served:
     def pool_events(self):
         return pool_events(self.proc)
 
-    def wait_pool_full(self, timeout=90.0):
+    def wait_pool_full(self, timeout=300.0):
         return wait_pool_full(self.proc, timeout)
 
     def settle_threads(self, target, timeout=20.0):

@@ -7,6 +7,9 @@ what is asserted is that every visitor is served, whole, by the process that
 built its page, and that the server gives its threads and memory back."""
 
 import dataclasses
+import gzip
+import http.client
+import re
 import threading
 import time
 
@@ -15,6 +18,7 @@ import pytest
 from pagejs import assert_clean, at_end, open_page, profile, status, wait_for
 
 import solver
+from app import cluster as cluster_mod
 from app import pool, visitors
 from app.cluster import start_cluster
 from app.devserver import free_port
@@ -65,6 +69,48 @@ def test_a_page_and_its_websocket_reach_the_process_that_built_it(cluster):
     assert lost.error is None and FIGURES <= set(lost.titles)
 
 
+def _get(url, gzip_ok):
+    """(status, headers, body as sent) of a GET, with or without Accept-Encoding: gzip."""
+    from urllib.parse import urlsplit
+    parts = urlsplit(url)
+    conn = http.client.HTTPConnection(parts.hostname, parts.port, timeout=30)
+    conn.request("GET", parts.path + (f"?{parts.query}" if parts.query else ""),
+                 headers={"Accept-Encoding": "gzip"} if gzip_ok else {})
+    r = conn.getresponse()
+    body = r.read()
+    conn.close()
+    return r.status, {k.lower(): v for k, v in r.getheaders()}, body
+
+
+def test_a_new_browsers_big_scripts_come_compressed_and_unchanged(cluster):
+    """Every script and stylesheet of the page of GZIP_MIN_BYTES or more comes gzipped
+    from nginx to a browser that accepts it, and decompresses to the file the app
+    serves; a browser that does not accept gzip gets the file itself."""
+    status_code, _, html = _get(cluster.url + "/explorer", True)
+    assert status_code == 200
+    urls = re.findall(r'<(?:script|link)[^>]*(?:src|href)="([^"]+\.(?:js|css)[^"]*)"', html.decode())
+    assert len(urls) > 10
+    sent = whole = 0
+    backend = cluster.backend_urls()[0]
+    for u in dict.fromkeys(urls):
+        path = "/" + u.lstrip("./") if not u.startswith("http") else u
+        _, _, original = _get(backend + path, False)
+        status_code, headers, body = _get(cluster.url + path, True)
+        assert status_code == 200, path
+        whole += len(original)
+        sent += len(body)
+        if len(original) >= cluster_mod.GZIP_MIN_BYTES:
+            assert headers.get("content-encoding") == "gzip", path
+            assert gzip.decompress(body) == original, path
+        else:
+            got = gzip.decompress(body) if headers.get("content-encoding") == "gzip" else body
+            assert got == original, path
+        _, plain_headers, plain = _get(cluster.url + path, False)
+        assert "content-encoding" not in plain_headers and plain == original, path
+    print(f"a new browser's scripts and stylesheets: {sent / 1e6:.2f} MB sent for {whole / 1e6:.2f} MB")
+    assert sent < 0.4 * whole
+
+
 def test_pages_take_turns_between_the_processes_whatever_else_is_asked(cluster):
     """Only pages go through nginx's least_conn group: a /liveness probe and static
     files between pages do not set the pages' turn (with them in the same group, every
@@ -91,7 +137,7 @@ def test_a_room_of_30_within_3_s_each_gets_the_whole_page(cluster):
     first = _one(visitors.visit, cluster.url)  # the page one visitor gets
     assert first.error is None and FIGURES <= set(first.titles) and first.models > 300
     # a server that was idle a few seconds before the class came: its page pools are full
-    size = pool.pool_size()
+    size = pool.pages_per_process(2)
     assert [s.wait_pool_full() for s in cluster.served] == [(size, size)] * 2
     probe = LivenessProbe(cluster.url)
     probe.start()
@@ -147,7 +193,7 @@ def test_100_visitors_over_60_s_are_served_and_the_server_gives_back_threads_and
     for s in served:
         s.settle_solver_threads(0, timeout=30)
     threads = [s.steady_threads() for s in served]
-    size = pool.pool_size()
+    size = pool.pages_per_process(2)
     assert [s.wait_pool_full() for s in served] == [(size, size)] * 2  # the pools are part of "before"
     before = [s.rss_mb() for s in served]
     held = {}
@@ -166,7 +212,7 @@ def test_100_visitors_over_60_s_are_served_and_the_server_gives_back_threads_and
     # the memory goes back 5 s after the last one (app.page.release_memory_soon)
     after_threads = [s.settle_threads(t, timeout=45) for s, t in zip(served, threads)]
     # like with like: the pools refill once the closed pages' memory is back (app.pool)
-    assert [s.wait_pool_full(timeout=120) for s in served] == [(size, size)] * 2
+    assert [s.wait_pool_full() for s in served] == [(size, size)] * 2
     end = time.time() + 60
     after = [s.rss_mb() for s in served]
     while time.time() < end and any(a - b >= 50 for a, b in zip(after, before)):
