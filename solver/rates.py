@@ -177,17 +177,18 @@ def offset_ranges(x, h, cutoff, low, off, lo, hi):
     for i in range(n):
         off[i] = x[i] + 0.5 * cutoff * h[i] * (1.0 + 1e-9)
     if falls:
-        return _ranges_walk(low, off, lo, hi)
-    return _ranges_increasing(low, off, lo, hi)
+        return _ranges_walk(n, low, off, lo, hi)
+    return _ranges_increasing(n, low, off, lo, hi)
 
 
 @jit
-def _ranges_increasing(a, b, lo, hi):
+def _ranges_increasing(n, a, b, lo, hi):
     """offset_ranges where a increases: for k = 1, 2, ... the first and the last i
     with a_(i+k) < b_i, until an offset has none (then no larger one has any).
-    A pass is a branch-free loop (min/max reductions, vectorised): 0.4 us for the
-    7 offsets of N = 440, where the walk's data-dependent branches took 1.5 us."""
-    n = a.shape[0]
+    A pass is a branch-free loop (min/max reductions, vectorised): 1.0 us for the
+    7 passes at N = 440, where the walk, with its data-dependent branches, takes
+    1.5 us (al-glass-al at t = 0.3, the EPYC machine of 2026-12-17).
+    ``n``: the particles (the scratch arrays may be longer)."""
     for k in range(1, n):
         a_k = a[k:]  # a view: the loads stay contiguous (no wraparound select)
         first, last = n, -1
@@ -202,12 +203,11 @@ def _ranges_increasing(a, b, lo, hi):
 
 
 @jit
-def _ranges_walk(low, b, lo, hi):
+def _ranges_walk(n, low, b, lo, hi):
     """offset_ranges for any a (``low`` holds a, ``b`` holds b; both are overwritten).
     The suffix minimum low_j = min(a_j, a_j+1, ...) is non-decreasing, so the last j
     with a_j < b_i is the last j with low_j < b_i; a pointer walks to it from the
     previous particle's."""
-    n = low.shape[0]
     for j in range(n - 2, -1, -1):
         low[j] = min(low[j], low[j + 1])
     k_max = 0

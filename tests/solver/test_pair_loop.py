@@ -160,8 +160,8 @@ def test_both_range_finders_give_the_same_ranges_where_a_increases(n, seed, jump
     assume(np.all(np.diff(a) > 0))
     b = x + 0.5 * cutoff * h * (1.0 + 1e-9)
     got = [np.zeros(n, dtype=np.int64) for _ in range(4)]
-    k_fast = _ranges_increasing(a.copy(), b.copy(), got[0], got[1])
-    k_walk = _ranges_walk(a.copy(), b.copy(), got[2], got[3])
+    k_fast = _ranges_increasing(n, a.copy(), b.copy(), got[0], got[1])
+    k_walk = _ranges_walk(n, a.copy(), b.copy(), got[2], got[3])
     assert k_fast == k_walk
     assert np.array_equal(got[0][1:k_fast + 1], got[2][1:k_walk + 1])
     assert np.array_equal(got[1][1:k_fast + 1], got[3][1:k_walk + 1])
