@@ -129,11 +129,13 @@ def main():
             arrivals = visitors.run_crowd(url, 100, 60.0, hold=lambda vs: held.update(rss=[rss_mb(p) for p in pids]))
             report("100 visitors over 60 s", arrivals)
             print(f"  memory: {sum(before):.0f} MB before, {sum(held['rss']):.0f} MB with 100 pages open "
-                  f"({(sum(held['rss']) - sum(before)) / 100:.1f} MB per open page)")
+                  f"({(sum(held['rss']) - sum(before)) / 100:.1f} MB per open page more than it took in the pool)")
             time.sleep(25)  # destroyed 15 s after their sockets closed, memory released 5 s later
+            gone = [rss_mb(p) for p in pids]
+            print(f"  after they left: {sum(gone):.0f} MB, threads {[threads(p) for p in pids]} (before {th})")
+            refill = pools_full()  # like with like: "before" had full pools
             after = [rss_mb(p) for p in pids]
-            print(f"  after they left: {sum(after):.0f} MB ({sum(after) - sum(before):+.0f} MB), threads "
-                  f"{[threads(p) for p in pids]} (before {th})")
+            print(f"  ({refill}): {sum(after):.0f} MB ({sum(after) - sum(before):+.0f} MB against before)")
     finally:
         stop()
 
