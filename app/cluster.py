@@ -64,7 +64,7 @@ def precompress(run_dir):
     """gzip copies of the page's big static files under ``run_dir``/gz, each beside a
     link to its original: {URL path: that link}. nginx serves the copy (gzip_static)
     to a browser that accepts gzip, the original to one that does not. Compressed
-    once when the cluster starts (~1 s), not per visitor: on the fly, nginx's one
+    once when the cluster starts (1-2 s), not per visitor: on the fly, nginx's one
     worker spent ~0.1 s of CPU per new browser, 3 s for a room of 30."""
     import gzip
     out = {}
@@ -83,7 +83,8 @@ def precompress(run_dir):
                     z.write(src.read_bytes())
                 out[url] = link
     for d in [Path(run_dir) / "gz", *(Path(run_dir) / "gz").rglob("*")]:
-        d.chmod(0o755 if d.is_dir() else 0o644) if not d.is_symlink() else None
+        if not d.is_symlink():  # nginx's workers (nobody) read the folders and the .gz files
+            d.chmod(0o755 if d.is_dir() else 0o644)
     return out
 
 

@@ -12,7 +12,7 @@ Why 100 and not a class of 30: a page built on request costs its process 1.1-1.5
 on the 2-core AMD EPYC machine of 2026-12-17 (0.5 s on the Intel machine before), so
 two processes build at most ~1.5 pages per second; 100 visitors over 60 s (1.7 per
 second) outran that once 16 pooled pages per process were gone, and waited 21 s at
-the median, 53 s at worst. A pooled page costs ~4 MB.
+the median, 53 s at worst. A pooled page costs 4-6 MB.
 
 How: ``install()`` (from app/explorer.py's start-up block) wraps Bokeh's
 ``ApplicationContext.create_session_if_needed``. A pooled document is built
