@@ -41,8 +41,9 @@ from .study_view import StudyView
 log = logging.getLogger(__name__)
 panel_writes.mend()  # else a run's last updates can stay queued in Panel forever
 
-TICK_MS = 40
-LOOP_SHARE_MS = 8  # per shown page: 5 pages or fewer tick every 40 ms, 10 every 80 ms
+#: 30 ms: ~30 frames per second reach a page (40 ms gave 24/s, a stutter on a projector)
+TICK_MS = 30
+LOOP_SHARE_MS = 8  # per shown page: 3 pages or fewer tick every 30 ms, 10 every 80 ms
 _OPEN = weakref.WeakSet()  # the Explorers of this process whose page is shown in a browser, not closed
 REFERENCE_CELLS = 1500  # per unit length: ~4x finer than the SPH's L1 error at n = 400, ~0.2 s a case
 #: playback speeds of the slow / normal / fast buttons (time units per second)

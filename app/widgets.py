@@ -15,7 +15,9 @@ card's controls when it is first opened (``lazy_card``).
 
 import panel as pn
 import param
+from bokeh.embed import bundle as _bundle
 from panel.io import resources as _resources
+from panel.io import server as _server
 from panel.template import base as _template_base
 from panel.theme.fast import Fast
 
@@ -230,6 +232,23 @@ _resources.use_cdn = _template_base.use_cdn = lambda: False
 #: whenever a page has a Markdown or HTML pane, whether or not it holds any TeX;
 #: Bokeh's own check (a model whose text is TeX) still decides. None of ours is.
 _resources._panel_use_mathjax = lambda roots: False
+
+
+def _lean_bundle(roots, resources, *args, **kwargs):
+    """Panel's page scripts without BokehJS's WebGL bundle when no plot of the document
+    draws with WebGL (Bokeh's own check; Panel asks for every bundle on a server). The
+    explorer draws on canvas: 56 KB fewer compressed bytes per new browser. (The tables
+    bundle stays: panel.min.js imports it, and without it the page did not render.)"""
+    doc = next((r.document for r in roots if r.document is not None), None)
+    if (resources is not None and doc is not None and "bokeh-gl" in resources.components
+            and not _bundle._use_gl(list(doc.models))):
+        resources = resources.clone(components=[c for c in resources.components if c != "bokeh-gl"])
+    return _panel_bundle(roots, resources, *args, **kwargs)
+
+
+if getattr(_server.bundle_resources, "__name__", "") != "_lean_bundle":  # once, on a reload too
+    _panel_bundle = _server.bundle_resources
+    _server.bundle_resources = _lean_bundle
 SYSTEM_FONT = "system-ui, -apple-system, 'Segoe UI', Roboto, 'Helvetica Neue', Arial, sans-serif"
 
 #: below 760 px (phones) one column, the main area first (the playback bar and

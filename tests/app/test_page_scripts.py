@@ -1,0 +1,58 @@
+"""The page's scripts: BokehJS's WebGL bundle only when a plot draws with WebGL
+(app.widgets._lean_bundle), checked on the page with every hidden part opened."""
+
+import panel as pn
+import pytest
+from bokeh.document import Document
+from bokeh.models import DataTable
+from bokeh.plotting import figure
+from bokeh.resources import Resources
+from panel.io import server as panel_server
+from panel.io.state import set_curdoc
+
+from app.page import serve_page
+from app.state import Explorer
+from app.widgets import build_page
+
+
+def _scripts(doc):
+    with set_curdoc(doc):
+        bundle = panel_server.bundle_resources(doc.roots, Resources(mode="server"))
+    return [str(f).split("/")[-1].split("?")[0] for f in bundle.js_files]
+
+
+@pytest.fixture
+def opened_page():
+    """The explorer's page with every part that is built on demand built and shown."""
+    doc = Document()
+    with set_curdoc(doc):
+        e = Explorer(preset="test-case")
+        page = build_page(e)
+        serve_page(page, doc)
+        for card in page.select(pn.Card):
+            card.collapsed = False
+        for tabs in page.select(pn.Tabs):
+            for k in range(len(tabs)):
+                tabs.active = k
+        e.side_by_side = True
+    yield doc, page
+    e.close()
+    pn.state.reset()
+
+
+def test_the_opened_page_draws_no_webgl_and_its_scripts_leave_that_bundle_out(opened_page):
+    doc, page = opened_page
+    assert page.select(pn.Tabs)[0].active == 3 and all(not c.collapsed for c in page.select(pn.Card))
+    assert list(doc.select({"type": DataTable})) == [] and len(doc.models) > 800  # 377 shut, 874 opened
+    scripts = _scripts(doc)
+    # the tables bundle stays: panel.min.js needs it to load
+    assert {"bokeh.min.js", "bokeh-widgets.min.js", "bokeh-tables.min.js", "panel.min.js"} <= set(scripts)
+    assert "bokeh-gl.min.js" not in scripts
+
+
+def test_a_page_with_a_webgl_plot_gets_the_webgl_bundle():
+    doc = Document()
+    doc.add_root(figure(output_backend="canvas"))
+    assert "bokeh-gl.min.js" not in _scripts(doc)
+    doc.add_root(figure(output_backend="webgl"))
+    assert "bokeh-gl.min.js" in _scripts(doc)
