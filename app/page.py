@@ -15,6 +15,68 @@ def serve_page(page, doc, title=None):
     return doc
 
 
+_IMMUTABLE = (int, float, str, bool, type(None))
+
+
+def cache_bokeh_defaults():
+    """Once per process: Bokeh computes a property's default anew on every read of an
+    unset property (Property.themed_default: copy, validate, transform), ~22,000 times
+    per page, most of them when the document is serialised. A default that is an
+    immutable value (a number, a string, None, a tuple of them) is the same every time
+    for the same class and property, so it is kept after the first computation, and
+    read back at once where the property's default is never an "unstable" one. A
+    theme's override of the property and any other default (a list, a dict, a model,
+    a function) go through Bokeh's code as before. The page serialises to the same
+    JSON (tests/app/test_page_build.py). A page's build took 562 ms against 701 with
+    Bokeh's own code (median of 20, alternated in one process, 2026-12-18; 601 ms with
+    the first cache alone); its serialisation ~60 ms against ~140."""
+    from bokeh.core.property import bases
+    original = bases.Property.themed_default
+    if getattr(original, "_sph1d_cached", False):
+        return
+    kept = {}
+
+    def themed_default(self, cls, name, theme_overrides, *, no_eval=False):
+        if theme_overrides is not None and name in theme_overrides:
+            return original(self, cls, name, theme_overrides, no_eval=no_eval)
+        key = (id(self), cls, name, no_eval)  # self lives as long as cls, which the key holds
+        hit = kept.get(key)
+        if hit is not None:
+            return hit[0]
+        value = original(self, cls, name, theme_overrides, no_eval=no_eval)
+        if type(value) in _IMMUTABLE or (type(value) is tuple and all(type(v) in _IMMUTABLE for v in value)):
+            kept[key] = (value,)
+        return value
+
+    themed_default._sph1d_cached = True
+    themed_default.original = original
+    bases.Property.themed_default = themed_default
+
+    # the read of an unset property itself (PropertyDescriptor._get_default): a kept
+    # default is returned before Bokeh looks for a theme's value in vain, recomputes
+    # it and asks whether it is an "unstable" (per-instance) one, for the properties
+    # whose defaults never are (an unstable default is registered with its model and
+    # then serialised: those still go through Bokeh's code)
+    from bokeh.core.property import descriptors
+    original_get = descriptors.PropertyDescriptor._get_default
+    stable = {}  # id(property) -> its default is never unstable
+
+    def _get_default(self, obj):
+        themed = obj.themed_values()
+        if themed is None or self.name not in themed:
+            hit = kept.get((id(self.property), type(obj), self.name, False))
+            if hit is not None:
+                ok = stable.get(id(self.property))
+                if ok is None:
+                    ok = stable[id(self.property)] = not self.property._may_have_unstable_default()
+                if ok:
+                    return hit[0]
+        return original_get(self, obj)
+
+    _get_default.original = original_get
+    descriptors.PropertyDescriptor._get_default = _get_default
+
+
 def tune_gc():
     """Once, after warm-up: make the cyclic GC cheap for a process that builds pages.
 

@@ -10,7 +10,8 @@ minute, is what a class waits for. Phases, as ``panel serve`` runs them:
 Prints the median and the best of ``--builds`` builds, and the model count.
 ``--open N`` keeps N pages alive meanwhile (a server's open sessions), and the
 server's GC setting (app.page.tune_gc) applies unless ``--default-gc``.
-Run: python benchmarks/page_build.py [--builds 15] [--open 0] [--default-gc] [--profile]
+``--bokeh-defaults`` leaves out the server's cache of Bokeh's property defaults (app.page).
+Run: python benchmarks/page_build.py [--builds 15] [--open 0] [--default-gc] [--bokeh-defaults] [--profile]
 """
 
 import argparse
@@ -30,7 +31,7 @@ import panel as pn  # noqa: E402
 from bokeh.document import Document  # noqa: E402
 from panel.io.state import set_curdoc  # noqa: E402
 
-from app.page import serve_page, tune_gc  # noqa: E402
+from app.page import cache_bokeh_defaults, serve_page, tune_gc  # noqa: E402
 from app.state import Explorer  # noqa: E402
 from app.widgets import build_page  # noqa: E402
 
@@ -66,8 +67,12 @@ def main():
     parser.add_argument("--open", type=int, default=0, help="pages kept open while measuring")
     parser.add_argument("--default-gc", action="store_true", help="Python's GC settings, not the server's")
     parser.add_argument("--profile", action="store_true", help="print the 30 costliest functions of one build")
+    parser.add_argument("--bokeh-defaults", action="store_true",
+                        help="Bokeh's own default computation, without the server's cache (app.page)")
     args = parser.parse_args()
     pn.extension(notifications=True)
+    if not args.bokeh_defaults:
+        cache_bokeh_defaults()
     for _ in range(3):  # imports, caches, first-use costs
         build_once()
     if not args.default_gc:
@@ -77,8 +82,9 @@ def main():
     runs = [build_once() for _ in range(args.builds)]
     times = [r[0] for r in runs]
     gc_text = "default GC" if args.default_gc else "the server's GC settings"
-    print(f"one page, {args.builds} builds after 3 warm-up builds, {args.open} pages open, {gc_text} "
-          f"({runs[0][1]} Bokeh models):")
+    defaults = "Bokeh's own defaults" if args.bokeh_defaults else "cached Bokeh defaults"
+    print(f"one page, {args.builds} builds after 3 warm-up builds, {args.open} pages open, {gc_text}, "
+          f"{defaults} ({runs[0][1]} Bokeh models):")
     for k, name in enumerate(PHASES):
         col = [t[k] for t in times]
         print(f"  {name:24s} median {1000 * statistics.median(col):6.1f} ms   best {1000 * min(col):6.1f} ms")
@@ -90,7 +96,7 @@ def main():
         prof.enable()
         build_once()
         prof.disable()
-        pstats.Stats(prof).sort_stats("cumulative").print_stats(30)
+        pstats.Stats(prof).sort_stats(os.environ.get("SORT", "cumulative")).print_stats(30)
 
 
 if __name__ == "__main__":

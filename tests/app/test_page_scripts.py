@@ -2,6 +2,7 @@
 (app.widgets._lean_bundle), checked on the page with every hidden part opened."""
 
 import panel as pn
+from packaging.version import Version
 import pytest
 from bokeh.document import Document
 from bokeh.models import DataTable
@@ -45,8 +46,9 @@ def test_the_opened_page_draws_no_webgl_and_its_scripts_leave_that_bundle_out(op
     assert page.select(pn.Tabs)[0].active == 3 and all(not c.collapsed for c in page.select(pn.Card))
     assert list(doc.select({"type": DataTable})) == [] and len(doc.models) > 800  # 377 shut, 874 opened
     scripts = _scripts(doc)
-    # the tables bundle stays: panel.min.js needs it to load
-    assert {"bokeh.min.js", "bokeh-widgets.min.js", "bokeh-tables.min.js", "panel.min.js"} <= set(scripts)
+    assert {"bokeh.min.js", "bokeh-widgets.min.js", "panel.min.js"} <= set(scripts)
+    # the tables bundle stays where Panel asks for it: Panel 1.9's panel.min.js needs it to load
+    assert ("bokeh-tables.min.js" in scripts) == (Version(pn.__version__) < Version("1.10"))
     assert "bokeh-gl.min.js" not in scripts
 
 
