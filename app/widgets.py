@@ -243,12 +243,13 @@ def _lean_bundle(roots, resources, *args, **kwargs):
     if (resources is not None and doc is not None and "bokeh-gl" in resources.components
             and not _bundle._use_gl(list(doc.models))):
         resources = resources.clone(components=[c for c in resources.components if c != "bokeh-gl"])
-    return _panel_bundle(roots, resources, *args, **kwargs)
+    return _lean_bundle.original(roots, resources, *args, **kwargs)
 
 
-if getattr(_server.bundle_resources, "__name__", "") != "_lean_bundle":  # once, on a reload too
-    _panel_bundle = _server.bundle_resources
-    _server.bundle_resources = _lean_bundle
+# Panel's own function, also when this module is imported again (a reload wraps it once)
+_lean_bundle.original = getattr(_server.bundle_resources, "original", _server.bundle_resources)
+_server.bundle_resources = _lean_bundle
+
 SYSTEM_FONT = "system-ui, -apple-system, 'Segoe UI', Roboto, 'Helvetica Neue', Arial, sans-serif"
 
 #: below 760 px (phones) one column, the main area first (the playback bar and
