@@ -49,9 +49,12 @@ def density_diffusion_ij(ap_ij, inv_c_ij, x_ij, dw_ij):
     """The paper's new term (eq. 22 with Phi_ij of eq. 24) per unit (m_j/rho_j):
     Drho_i/Dt += alpha_rho (p_i - p_j)/c_ij (m_j/rho_j) r_ij dw_ij,
     r_ij = sign(x_ij); the caller passes ap_ij = alpha_rho (p_i - p_j) and
-    inv_c_ij = 1/c_ij. In 1D
-    r_ij dw_ij = -|dw_ij| <= 0, so the term is a diffusion of pressure: it
-    lowers rho_i where p_i > p_j."""
+    inv_c_ij = 1/c_ij. In 1D r_ij dw_ij = -|dw_ij| <= 0 for the Gaussians
+    and the cubic and quadratic splines, so the term is a diffusion of
+    pressure: it lowers rho_i where p_i > p_j. The quartic (Liu and Liu) dips
+    below zero for 1.696 h < |x| < 2 h (to W = -0.0016/h at 1.8 h), and its
+    dW/dx changes sign at 1.8 h, so the sign is taken from x_ij, not from
+    dw_ij."""
     r_ij = 1.0 if x_ij >= 0.0 else -1.0
     return ap_ij * inv_c_ij * r_ij * dw_ij
 
