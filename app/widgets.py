@@ -241,7 +241,7 @@ def _lean_bundle(roots, resources, *args, **kwargs):
     bundle stays: panel.min.js imports it, and without it the page did not render.)"""
     doc = next((r.document for r in roots if r.document is not None), None)
     if (resources is not None and doc is not None and "bokeh-gl" in resources.components
-            and not _bundle._use_gl(list(doc.models))):
+            and not _bundle._use_gl(doc.models)):
         resources = resources.clone(components=[c for c in resources.components if c != "bokeh-gl"])
     return _lean_bundle.original(roots, resources, *args, **kwargs)
 

@@ -1,7 +1,10 @@
+import contextlib
 import time
 
 import panel as pn
 import pytest
+from bokeh.document import Document
+from panel.io.state import set_curdoc
 
 
 @pytest.fixture
@@ -34,3 +37,28 @@ def _tick_until(explorer, predicate, timeout=30.0):
 @pytest.fixture
 def tick_until():
     return _tick_until
+
+
+@contextlib.contextmanager
+def _built_page(preset="test-case"):
+    """(doc, explorer, page): the explorer's page in a document, as a session builds it
+    (no server); closed and Panel's state reset on leaving."""
+    from app.page import serve_page
+    from app.state import Explorer
+    from app.widgets import build_page
+    doc = Document()
+    with set_curdoc(doc):
+        e = Explorer(preset=preset)
+        page = build_page(e)
+        serve_page(page, doc)
+    try:
+        yield doc, e, page
+    finally:
+        e.close()
+        pn.state.reset()
+
+
+@pytest.fixture
+def built_page():
+    """``with built_page() as (doc, explorer, page):`` one page per ``with``."""
+    return _built_page

@@ -5,7 +5,6 @@ overrides, and a mutable default is still new for every model."""
 import json
 import re
 
-import panel as pn
 import pytest
 from bokeh.core.property import bases, descriptors
 from bokeh.document import Document
@@ -13,9 +12,7 @@ from bokeh.models import Plot, Title
 from bokeh.themes import Theme
 from panel.io.state import set_curdoc
 
-from app.page import cache_bokeh_defaults, serve_page
-from app.state import Explorer
-from app.widgets import build_page
+from app.page import cache_bokeh_defaults
 
 
 def _canonical(doc):
@@ -30,15 +27,9 @@ def _canonical(doc):
     return re.sub(r'"p\d+"', lambda m: ids.setdefault(m.group(0), f'"id{len(ids)}"'), text)
 
 
-def _page_json():
-    doc = Document()
-    with set_curdoc(doc):
-        e = Explorer(preset="test-case")
-        serve_page(build_page(e), doc)
-        text = _canonical(doc)
-    e.close()
-    pn.state.reset()
-    return text
+def _page_json(built_page):
+    with built_page() as (doc, _, _), set_curdoc(doc):
+        return _canonical(doc)
 
 
 @pytest.fixture
@@ -50,11 +41,11 @@ def cached():
     return bases.Property.themed_default
 
 
-def test_the_page_serialises_the_same_with_the_cache(cached, monkeypatch):
-    with_cache = _page_json()
+def test_the_page_serialises_the_same_with_the_cache(cached, monkeypatch, built_page):
+    with_cache = _page_json(built_page)
     monkeypatch.setattr(bases.Property, "themed_default", cached.original)
     monkeypatch.setattr(descriptors.PropertyDescriptor, "_get_default", descriptors.PropertyDescriptor._get_default.original)
-    plain, again = _page_json(), _page_json()
+    plain, again = _page_json(built_page), _page_json(built_page)
     assert plain == again  # the canonical form is a fair comparison
     assert len(with_cache) > 100_000 and with_cache == plain
 

@@ -11,9 +11,6 @@ from bokeh.resources import Resources
 from panel.io import server as panel_server
 from panel.io.state import set_curdoc
 
-from app.page import serve_page
-from app.state import Explorer
-from app.widgets import build_page
 
 
 def _scripts(doc):
@@ -23,22 +20,17 @@ def _scripts(doc):
 
 
 @pytest.fixture
-def opened_page():
+def opened_page(built_page):
     """The explorer's page with every part that is built on demand built and shown."""
-    doc = Document()
-    with set_curdoc(doc):
-        e = Explorer(preset="test-case")
-        page = build_page(e)
-        serve_page(page, doc)
-        for card in page.select(pn.Card):
-            card.collapsed = False
-        for tabs in page.select(pn.Tabs):
-            for k in range(len(tabs)):
-                tabs.active = k
-        e.side_by_side = True
-    yield doc, page
-    e.close()
-    pn.state.reset()
+    with built_page() as (doc, e, page):
+        with set_curdoc(doc):
+            for card in page.select(pn.Card):
+                card.collapsed = False
+            for tabs in page.select(pn.Tabs):
+                for k in range(len(tabs)):
+                    tabs.active = k
+            e.side_by_side = True
+        yield doc, page
 
 
 def test_the_opened_page_draws_no_webgl_and_its_scripts_leave_that_bundle_out(opened_page):

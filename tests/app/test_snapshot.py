@@ -5,28 +5,19 @@ a document inside a hold, gets a reply serialised anew."""
 import panel as pn
 import pytest
 from bokeh.core.json_encoder import serialize_json
-from bokeh.document import Document
 from bokeh.models import ColumnDataSource, Div
 from bokeh.protocol import Protocol
 from panel.io.state import set_curdoc
 
 from app import snapshot
-from app.page import serve_page
-from app.state import Explorer
-from app.widgets import build_page
 
 
 @pytest.fixture
-def page():
+def page(built_page):
     """The explorer's page in a document, as a session builds it (no server)."""
     snapshot.install()
-    doc = Document()
-    with set_curdoc(doc):
-        e = Explorer(preset="test-case")
-        serve_page(build_page(e), doc)
-    yield doc, e
-    e.close()
-    pn.state.reset()
+    with built_page() as (doc, e, _):
+        yield doc, e
 
 
 def _reply(doc):
