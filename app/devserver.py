@@ -124,6 +124,17 @@ def cpu_seconds(pid):
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
+def rss_mb(pid):
+    """Resident memory of process ``pid`` in MB."""
+    with open(f"/proc/{pid}/status") as f:
+        return next(int(line.split()[1]) / 1024 for line in f if line.startswith("VmRSS:"))
+
+
+def thread_count(pid):
+    """The OS threads of process ``pid``."""
+    return len(os.listdir(f"/proc/{pid}/task"))
+
+
 def pool_state(proc):
     """(ready, size) of the process's page pool (app.pool) from its log; None before its first line."""
     lines = _POOL_LINE.findall(server_log(proc))

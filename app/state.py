@@ -178,7 +178,7 @@ class Explorer(param.Parameterized):
         self._frame_index = -1
         self._sent_frames = 0
         self._notified = set()
-        self._readouts = None
+        self._readouts_of = None  # the run whose readouts are shown
         self.shown_frame = None
         self._apply_preset(preset)
         self.param.update(**{k: v for k, v in params.items() if k != "preset"})
@@ -599,15 +599,14 @@ class Explorer(param.Parameterized):
     def _show_readouts(self, rec):
         if rec.readouts is None:
             return
-        self._readouts = (rec, rec.readouts)
+        self._readouts_of = rec
         self.readouts = readouts_html(rec.readouts, self.gpa_per_unit(rec.config), self.spall_strength)
 
     @param.depends("spall_strength", watch=True)
     def _on_spall(self):
         self._write_url()
-        held = self._readouts
-        if held is not None and held[0] is self._record:
-            self.readouts = readouts_html(held[1], self.gpa_per_unit(held[0].config), self.spall_strength)
+        if self._readouts_of is not None and self._readouts_of is self._record:
+            self._show_readouts(self._readouts_of)  # redrawn with the new spall strength
 
     # ----- compare ----------------------------------------------------------
     def run_compare(self, *_):

@@ -29,7 +29,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "server")
 
 from app import visitors  # noqa: E402
 from app.cluster import start_cluster  # noqa: E402
-from app.devserver import cpu_seconds, free_port, pool_state, start_server, stop_server, wait_pool_full  # noqa: E402
+from app.devserver import (cpu_seconds, free_port, pool_state, rss_mb, start_server, stop_server,  # noqa: E402
+                           thread_count as threads, wait_pool_full)
 from liveness import LivenessProbe  # noqa: E402
 
 # the first frame on the screen: the particles' data in the page and every view rendered
@@ -41,15 +42,6 @@ FIRST_FRAME = """() => { if (!(window.Bokeh && Bokeh.documents.length)) return f
   window.__frames = [performance.now()];
   src.change.connect(() => window.__frames.push(performance.now()));
   return true; }"""
-
-
-def rss_mb(pid):
-    with open(f"/proc/{pid}/status") as f:
-        return next(int(line.split()[1]) / 1024 for line in f if line.startswith("VmRSS:"))
-
-
-def threads(pid):
-    return len(os.listdir(f"/proc/{pid}/task"))
 
 
 def one_browser(url):

@@ -5,8 +5,8 @@ import time
 
 import pytest
 
-from app.devserver import (cpu_seconds, free_port, pool_events, pool_state, server_log, split_cpus, start_server,
-                           stop_server, wait_pool_full)
+from app.devserver import (cpu_seconds, free_port, pool_events, pool_state, rss_mb, server_log, split_cpus,
+                           start_server, stop_server, thread_count, wait_pool_full)
 from liveness import LivenessProbe
 
 
@@ -18,7 +18,7 @@ class Served:
         self.url = f"http://localhost:{port}"
 
     def threads(self):
-        return len(os.listdir(f"/proc/{self.proc.pid}/task"))
+        return thread_count(self.proc.pid)
 
     def solver_threads(self):
         """The sessions' worker threads (app.runner names them sph1d-... in the OS)."""
@@ -36,11 +36,7 @@ class Served:
         return _settle(self.solver_threads, target, timeout)
 
     def rss_mb(self):
-        with open(f"/proc/{self.proc.pid}/status") as f:
-            for line in f:
-                if line.startswith("VmRSS:"):
-                    return int(line.split()[1]) / 1024
-        raise RuntimeError("no VmRSS")
+        return rss_mb(self.proc.pid)
 
     def cpu_seconds(self):
         return cpu_seconds(self.proc.pid)
