@@ -428,6 +428,9 @@ class Explorer(param.Parameterized):
         self._twin = stored or self.twin_runner.submit(RunRecord(twin))
         label = f"with the new term (alpha_rho = {twin.alpha_rho:g})" if twin.density_term \
             else "standard SPH (no density term)"
+        # shown (and built) here: a lesson step that turns side_by_side on restarts the run
+        # (its settings) before the side_by_side watcher shows the figure
+        self.live.set_twin_visible(True)
         self.live.twin_figure.title.text = f"pressure p, {label}"
 
     @param.depends("side_by_side", watch=True)

@@ -1,5 +1,6 @@
 """The teaching features without a browser: the p-u plane, readouts, stepping, lessons."""
 
+import dataclasses
 import ast
 from pathlib import Path
 
@@ -100,6 +101,23 @@ def test_every_lesson_step_sets_valid_controls(explorer_factory, k):
     assert LESSONS[k - 1]["title"] in e.lesson_caption
     e.next_lesson()
     assert e.lesson == k % len(LESSONS) + 1
+
+
+def test_the_lesson_steps_in_turn_on_a_page_whose_run_has_started(explorer_factory):
+    """A student's clicks through the steps: each restarts the run with the step's
+    settings, and the side-by-side step runs the twin too (its figure built on the way:
+    the restart came before the figure, and step 4 raised AttributeError half-done)."""
+    e = explorer_factory()
+    e.start()
+    for k in range(1, len(LESSONS) + 1):
+        e.next_lesson()
+        step = LESSONS[k - 1]["settings"]
+        assert e.lesson == k and e._record.config == e.config() and e.config().t_end == step["t_end"]
+        if step["side_by_side"]:
+            assert e._twin.config == dataclasses.replace(e.config(), density_term=not step["density_term"])
+            assert e.live.twin_pane.visible and e.live.twin_figure.title.text.startswith("pressure p, ")
+        else:
+            assert not e.live.twin_pane.visible
 
 
 def test_lesson_from_the_url(explorer_factory):
