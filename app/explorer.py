@@ -40,3 +40,4 @@ if pn.state.curdoc is not None and pn.state.curdoc.session_context is not None:
 page = build_page(explorer)
 if pn.state.curdoc is not None:
     serve_page(page, pn.state.curdoc, title="sph1d explorer")
+    pool.take_queries(pn.state.curdoc, explorer.take_query, Explorer.takes_query)

@@ -20,8 +20,18 @@ How: ``install()`` (from app/explorer.py's start-up block) wraps Bokeh's
 with a session context of its own (no request, no query) and gets the
 visitor's session context, id and token when it is handed out; its callbacks
 (the first run, the tick at "document ready") are scheduled by the
-ServerSession made then, as for any document. A URL with a query, another
-path (a ``--prefix``), or an empty pool goes to Bokeh's own code unchanged.
+ServerSession made then, as for any document. Another path (a ``--prefix``), an empty
+pool, or a query the app does not take on a built page goes to Bokeh's own code
+unchanged.
+
+A URL with a query (the page's settings: the address bar of a teacher's page holds
+them all, and that is the link a class gets) also gets a pooled page when the app has
+said that it takes that query on a built page (``take_queries``): the app's own
+function (app.state.Explorer.take_query) applies it when the page is handed out, as a
+visitor's changes would be. Before, such a link built every page on request: 30
+visitors within 3 s waited 13.2 s at the median, 14.9 s at p95, and /liveness answered
+in 3.5 s at p95 (2 processes, AMD EPYC, 2026-12-18), against 0.13 s and 6 ms for the
+default link.
 
 Refilling waits until
 - no session has been created for ``IDLE_S``, and the loop runs its callbacks on
@@ -54,6 +64,7 @@ from app import snapshot
 log = logging.getLogger("bokeh.server.sph1d_pool")
 
 APP_URL = "/explorer"
+QUERY_KEY = "_sph1d_take_query"  # a pooled document's function that applies a visitor's URL query
 POOLED_ID = "sph1d-pooled-page"  # the session id a pooled document is built with
 IDLE_S = 3.0
 LATE_S = 0.05  # a fill callback this late means the loop still has work queued
@@ -199,10 +210,8 @@ class PagePool:
         path = getattr(request, "path", "") or ""
         if path.rstrip("/") not in (APP_URL, APP_URL + "/ws"):
             return False
-        args = payload.get("arguments")
-        if args is None:
-            args = dict(getattr(request, "arguments", {}) or {})
-        return not any(k != "bokeh-session-id" for k in args)
+        args = query_of(request, payload)
+        return not args or (TAKES_QUERY is not None and TAKES_QUERY(args))
 
     async def hand_out(self, session_id, request, token, payload):
         """Make the session ``session_id`` from a pooled document, as Bokeh would
@@ -227,6 +236,9 @@ class PagePool:
                 await context._application.on_session_created(ctx)
             except Exception as e:  # as Bokeh does: logged, the session still made
                 log.error("Failed to run session creation hooks %r", e, exc_info=True)
+            args = query_of(request, payload)
+            if args:  # before the ServerSession: it takes the document's changes only under its lock
+                _take_query(doc, args)
             extra = {}
             if hasattr(context, "_executor"):  # Bokeh >= 3.10: sessions serialise in its executor
                 extra["executor"] = context._executor
@@ -243,6 +255,42 @@ class PagePool:
         finally:
             del context._pending_sessions[session_id]
         return session
+
+
+def query_of(request, payload):
+    """The page URL's query, without Bokeh's own session id: from the session token's
+    payload (its page's query, when a websocket makes the session) or the request."""
+    args = payload.get("arguments")
+    if args is None:
+        args = dict(getattr(request, "arguments", {}) or {})
+    return {k: v for k, v in args.items() if k != "bokeh-session-id"}
+
+
+#: set by take_queries: args -> True if a built default page takes that query
+TAKES_QUERY = None
+
+
+def take_queries(doc, take, takes):
+    """Called by the app while it builds a page: ``take(args)`` applies a URL query to
+    this document's page (called with the document as Panel's current one), and
+    ``takes(args)`` says which queries it may be given (the same for every page)."""
+    global TAKES_QUERY
+    TAKES_QUERY = takes
+    setattr(doc, QUERY_KEY, take)
+
+
+def _take_query(doc, args):
+    from panel.io.state import set_curdoc
+    take = getattr(doc, QUERY_KEY, None)
+    if take is None:
+        return
+    try:
+        # one recompute of the document's models at the end, not one per changed
+        # stylesheet list (3 of ~50 ms each for a lesson's link)
+        with set_curdoc(doc), doc.models.freeze():
+            take(args)
+    except Exception:  # a bug: logged, and the visitor still gets the page, as far as it got
+        log.exception("page pool: applying the URL query %r failed", sorted(args))
 
 
 POOLS = {}  # ApplicationContext -> PagePool

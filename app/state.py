@@ -263,6 +263,23 @@ class Explorer(param.Parameterized):
             self._warn("; ".join(errors))
         return errors
 
+    @classmethod
+    def takes_query(cls, args):
+        """True if a page already built with the defaults can take the URL query ``args``
+        (app.pool): every value accepted and none that shapes the page (PAGE_KEYS)."""
+        if any(k in PAGE_KEYS for k in args):
+            return False
+        return not query.parse(args, cls, cls.URL_PARAMS)[1]
+
+    def take_query(self, args):
+        """A built page's visitor's URL query (app.pool): applied as ``apply_query`` does
+        before a build, and, if a stored run is now the page's, its first frame drawn at
+        once, as ``attach`` does (the page arrives with it); another run is computing."""
+        self.apply_query(args)
+        rec = self._record
+        if rec is not None and self._started and self._sent_frames == 0 and SHARED.has(rec.config):
+            self._tick_run(0.0)
+
     def _write_url(self):
         if self._doc is not None and pn.state.location is not None:
             pn.state.location.update_query(**query.encode(self, self.URL_PARAMS))

@@ -44,6 +44,7 @@ class Visit:
     ws_upstream: str | None = None  # ... and which one took its websocket
     error: str | None = None
     socket: object = None  # kept open until close(): a visitor stays on the page
+    document: dict | None = None  # the document's JSON and buffers (visit(keep_document=True))
 
     @property
     def seconds(self):
@@ -72,7 +73,7 @@ def _walk(obj, visit):
             _walk(v, visit)
 
 
-async def _pull_document(ws_url, token, visit, cookie=None, timeout=60.0):
+async def _pull_document(ws_url, token, visit, cookie=None, timeout=60.0, keep=False):
     request = HTTPRequest(ws_url, headers={"Cookie": cookie} if cookie else None, request_timeout=timeout,
                           connect_timeout=timeout)
     sock = await websocket_connect(request, subprotocols=["bokeh", token], max_message_size=200 * 2**20)
@@ -102,11 +103,14 @@ async def _pull_document(ws_url, token, visit, cookie=None, timeout=60.0):
             raise ConnectionError(f"server error: {reply.content}")
     visit.doc_at = time.perf_counter()
     _walk(reply.content.get("doc", {}), visit)
+    if keep:
+        visit.document = {"doc": reply.content.get("doc", {}), "buffers": [bytes(b.data) for b in reply.buffers]}
     visit.socket = sock
 
 
-async def visit(base_url, path="/explorer", query="", timeout=60.0):
-    """A browser's visit as the server sees it: GET the page, then its websocket."""
+async def visit(base_url, path="/explorer", query="", timeout=60.0, keep_document=False):
+    """A browser's visit as the server sees it: GET the page, then its websocket.
+    ``keep_document``: keep the document it got (``Visit.document``)."""
     v = Visit(started=time.perf_counter())
     url = f"{base_url}{path}" + (f"?{query}" if query else "")
     try:
@@ -118,7 +122,7 @@ async def visit(base_url, path="/explorer", query="", timeout=60.0):
             raise ConnectionError("no session token in the page")
         cookie = "; ".join(c.split(";", 1)[0] for c in response.headers.get_list("Set-Cookie")) or None
         ws_url = base_url.replace("http", "ws", 1) + f"{path}/ws"
-        await _pull_document(ws_url, m.group(1), v, cookie=cookie, timeout=timeout)
+        await _pull_document(ws_url, m.group(1), v, cookie=cookie, timeout=timeout, keep=keep_document)
     except Exception as exc:  # counted and reported by the caller: a failed visitor
         v.error = f"{type(exc).__name__}: {exc}"
     return v
@@ -154,14 +158,14 @@ def summary(visits):
             "p95": float(np.percentile(ok, 95)), "max": float(ok.max()), "errors": failed[:3]}
 
 
-
-def run_crowd(base_url, n, within, hold=None, how=visit):
+def run_crowd(base_url, n, within, hold=None, how=visit, **kw):
     """``crowd`` from synchronous code, on an event loop and thread of its own (a
     caller's thread may have a loop running, as pytest-playwright's sync API keeps
     one). ``hold(visits)`` runs (in a worker thread) while every page is open; then
-    every visitor leaves. Returns the Visits."""
+    every visitor leaves. ``kw`` goes to ``how`` (``query=`` for ``visit``). Returns
+    the Visits."""
     async def scenario():
-        vs = await crowd(base_url, n, within, how=how)
+        vs = await crowd(base_url, n, within, how=how, **kw)
         try:
             if hold is not None:
                 await asyncio.get_running_loop().run_in_executor(None, hold, vs)

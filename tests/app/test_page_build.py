@@ -2,9 +2,6 @@
 the page serialises to the same JSON as with Bokeh's own computation, a theme still
 overrides, and a mutable default is still new for every model."""
 
-import json
-import re
-
 import pytest
 from bokeh.core.property import bases, descriptors
 from bokeh.document import Document
@@ -13,23 +10,12 @@ from bokeh.themes import Theme
 from panel.io.state import set_curdoc
 
 from app.page import cache_bokeh_defaults
-
-
-def _canonical(doc):
-    """The document's JSON with what differs between two builds of the same page made
-    uniform: model ids (renumbered in order), Panel's counted names and the buffers."""
-    text = json.dumps(doc.to_json().content, sort_keys=True, default=str)
-    text = re.sub(r"__ref:p\d+", "__ref", text)
-    text = re.sub(r'"([A-Za-z]+)\d{5}"', r'"\1#"', text)
-    text = re.sub(r"([a-z_]+)-\d{9,}", r"\1-N", text)
-    text = re.sub(r"Buffer\(id='p\d+', data=<memory at 0x[0-9a-f]+>\)", "Buffer", text)
-    ids = {}
-    return re.sub(r'"p\d+"', lambda m: ids.setdefault(m.group(0), f'"id{len(ids)}"'), text)
+from canonical import canonical
 
 
 def _page_json(built_page):
     with built_page() as (doc, _, _), set_curdoc(doc):
-        return _canonical(doc)
+        return canonical(doc.to_json().content)[0]
 
 
 @pytest.fixture

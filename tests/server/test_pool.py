@@ -1,12 +1,15 @@
 """Pages built while the server is idle (app.pool), against a real `panel serve`:
-visitors of the default URL get them whole, a URL with a query is built for its
-visitor, the pool fills again once they have gone, and a pooled page in chromium
-plays its run to the end."""
+visitors of the default URL get them whole, a teacher's link with the page's settings
+gets one with its settings applied (the same document as that link built on request),
+a URL with a refused value is built for its visitor, the pool fills again once they
+have gone, and a pooled page in chromium plays its run to the end."""
 
 import dataclasses
 import functools
 import os
+import re
 import time
+from urllib.parse import urlencode
 
 import numpy as np
 import pytest
@@ -15,6 +18,7 @@ from pagejs import SET_SLIDER, assert_clean, at_end, open_page, profile, status,
 import solver
 from app import visitors
 from app.devserver import free_port, split_cpus, start_server, stop_server
+from canonical import canonical, without_defaults
 from conftest import Served
 
 FIGURES = {"density ρ", "pressure p", "velocity u", "gauge velocities u(t)",
@@ -38,16 +42,74 @@ def pooled():
     stop_server(proc)
 
 
-def _visit(url, query=""):
-    return visitors.run_crowd(url, 1, 0.0, how=functools.partial(visitors.visit, query=query))[0]
+def _visit(url, query="", keep_document=False):
+    how = functools.partial(visitors.visit, query=query, keep_document=keep_document)
+    return visitors.run_crowd(url, 1, 0.0, how=how)[0]
+
+
+def _teachers_link(lesson):
+    """The query in the address bar of a page that has opened lesson step ``lesson``:
+    every setting of the page (app.state.Explorer._write_url)."""
+    from bokeh.document import Document
+    from panel.io.state import set_curdoc
+
+    from app import query
+    from app.state import Explorer
+    with set_curdoc(Document()):
+        e = Explorer()
+        e.open_lesson(lesson)
+        link = urlencode(query.encode(e, Explorer.URL_PARAMS))
+        e.close()
+    return link
+
+
+#: what Panel's Location takes from the request of a page built for it; a pooled page's
+#: has the query only (its browser sends the rest once it shows the page)
+_REQUEST_FIELDS = ("hostname", "href", "pathname", "port", "protocol")
+
+
+def _as_seen(document, extra=""):
+    """canonical() of a document, without what differs between a page built for its
+    request and one changed after its build but means the same to its visitor: Panel's
+    stylesheet lists (a pane updated after its build lists the theme's sheet, which
+    the page's root applies anyway), values set back to their defaults
+    (canonical.without_defaults), the request's part of the Location, ``extra`` in its
+    query, and the run's serial number."""
+    def clean(obj):
+        if isinstance(obj, dict):
+            attrs = obj.get("attributes")
+            if isinstance(attrs, dict):
+                attrs.pop("stylesheets", None)
+                if str(obj.get("name", "")).endswith("Location"):
+                    for key in _REQUEST_FIELDS:
+                        attrs.pop(key, None)
+                    attrs["search"] = attrs.get("search", "").replace(extra, "")
+            return {k: clean(v) for k, v in obj.items()}
+        if isinstance(obj, list):
+            return [clean(v) for v in obj]
+        if isinstance(obj, str):
+            return re.sub(r"\brun \d+ done", "run N done", obj)
+        return obj
+    return canonical(clean(without_defaults(document["doc"])), document["buffers"])
+
+
+def _first_difference(want, have):
+    """The first lines that differ, the JSON split after each comma and bracket."""
+    import difflib
+    split = functools.partial(re.split, r"(?<=[,{}\[\]])")
+    lines = list(difflib.unified_diff(split(want), split(have), "built on request", "pooled", lineterm="", n=6))
+    return "\n".join(line[:200] for line in lines[:60])
 
 
 def test_default_visitors_get_whole_pooled_pages_and_a_query_gets_its_own(pooled):
     assert pooled.wait_pool_full() == (SIZE, SIZE)
     before = pooled.pool_events()
-    # a URL with a query: built for its visitor, as without the pool
-    own = _visit(pooled.url, "preset=test-case")
+    # URLs the pool leaves alone, built for their visitors as without it: a refused
+    # value (the page says so), and a key of the page's own (the template's theme)
+    refused = _visit(pooled.url, "preset=no-such-case")
+    own = _visit(pooled.url, "theme=default")
     assert own.error is None and FIGURES <= set(own.titles)
+    assert refused.error is None and FIGURES <= set(refused.titles) and refused.models > own.models
     assert pooled.pool_events()["handed out"] == before["handed out"]
     pages = [_visit(pooled.url) for _ in range(SIZE - 1)]
     after = pooled.pool_events()
@@ -57,6 +119,30 @@ def test_default_visitors_get_whole_pooled_pages_and_a_query_gets_its_own(pooled
     print(f"GET /explorer: {[round(v.page_at - v.started, 3) for v in pages]} s from the pool, "
           f"{own.page_at - own.started:.3f} s built on request (with the websocket's document: "
           f"{[round(v.seconds, 3) for v in pages]} s against {own.seconds:.3f} s)")
+
+
+@pytest.mark.parametrize("lesson", [2, 4])
+def test_a_teachers_link_gets_a_pooled_page_with_its_settings(pooled, lesson):
+    """The same document as the link built on request (``theme``, a key of the page's
+    own, keeps a URL out of the pool; "default" is the page's theme anyway): every
+    model, property and data buffer, the lesson step's run and its first frame drawn."""
+    link = _teachers_link(lesson)
+    assert pooled.wait_pool_full() == (SIZE, SIZE)
+    before = pooled.pool_events()["handed out"]
+    built = _visit(pooled.url, link + "&theme=default", keep_document=True)
+    assert pooled.pool_events()["handed out"] == before
+    got = _visit(pooled.url, link, keep_document=True)
+    assert pooled.pool_events()["handed out"] == before + 1
+    assert got.error is None and built.error is None
+    want, have = _as_seen(built.document, "&theme=default"), _as_seen(got.document)
+    assert len(want[1]) > 5 and have[1] == want[1]  # every array: the run's first frame, its gauges
+    assert len(want[0]) > 100_000
+    assert have[0] == want[0], _first_difference(want[0], have[0])
+    from app.lessons import LESSONS
+    assert LESSONS[lesson - 1]["title"].split("'")[0] in have[0]  # the step's caption is on the page
+    assert "serialised anew" in pooled.log()
+    print(f"lesson {lesson}'s link ({len(link)} characters): {got.seconds:.3f} s from the pool, "
+          f"{built.seconds:.3f} s built on request")
 
 
 def test_the_pool_fills_again_once_the_visitors_have_gone(pooled):
