@@ -87,17 +87,38 @@ def patch_css(doc):
         dist_url = CDN_DIST
     for root in doc.roots:
         patch_model_css(root, dist_url=dist_url)
-    doc._sph1d_css = dist_url
+    doc._sph1d_css = (dist_url, _model_ids(doc))
+
+
+def _model_ids(doc):
+    return frozenset(m.id for m in doc.models)
+
+
+def _patch_css_again(doc):
+    """patch_css after a pooled page took a URL query: Panel's update of a pane sets
+    stylesheets with its CDN's URLs again (3 of them for a lesson's link, on models that
+    patch_css had rewritten, and one new). Panel's patch_model_css walks the models from
+    the roots (~34 ms, in the page's GET); this loops over the document's models, the
+    same models once the update has recomputed them, in well under a millisecond."""
+    from bokeh.models import ImportedStyleSheet
+    from panel.io.resources import patch_stylesheet
+    dist_url, _ = doc._sph1d_css
+    for model in doc.models:
+        if isinstance(model, ImportedStyleSheet):
+            patch_stylesheet(model, dist_url)
+    doc._sph1d_css = (dist_url, _model_ids(doc))
 
 
 def _skip_done_css(original):
     """Panel's patch_model_css as its page GET calls it, without the walk over every
     model of a pooled page that patch_css did at build and that has not changed since
-    (app.snapshot): the rewrite would find nothing to do, and the walk was ~34 ms of a
-    pooled visitor's ~40 ms GET (py-spy, the room)."""
+    (app.snapshot) or since _patch_css_again ran (no model added since then): the
+    rewrite would find nothing to do, and the walk was ~34 ms of a pooled visitor's
+    ~40 ms GET (py-spy, the room)."""
     def patch_model_css(root, dist_url):
         doc = root.document
-        if doc is not None and getattr(doc, "_sph1d_css", None) == dist_url and snapshot.unchanged(doc):
+        done = getattr(doc, "_sph1d_css", None) if doc is not None else None
+        if done is not None and done[0] == dist_url and (snapshot.unchanged(doc) or done[1] == _model_ids(doc)):
             return
         return original(root, dist_url=dist_url)
     return patch_model_css
@@ -289,6 +310,7 @@ def _take_query(doc, args):
         # stylesheet list (3 of ~50 ms each for a lesson's link)
         with set_curdoc(doc), doc.models.freeze():
             take(args)
+        _patch_css_again(doc)
     except Exception:  # a bug: logged, and the visitor still gets the page, as far as it got
         log.exception("page pool: applying the URL query %r failed", sorted(args))
 

@@ -6,10 +6,10 @@ have gone, and a pooled page in chromium plays its run to the end."""
 
 import dataclasses
 import functools
+import json
 import os
 import re
 import time
-from urllib.parse import urlencode
 
 import numpy as np
 import pytest
@@ -19,7 +19,7 @@ import solver
 from app import visitors
 from app.devserver import free_port, split_cpus, start_server, stop_server
 from canonical import canonical, without_defaults
-from conftest import Served
+from conftest import Served, teachers_link
 
 FIGURES = {"density ρ", "pressure p", "velocity u", "gauge velocities u(t)",
            "p-u plane: Hugoniot loci and impedance matches"}
@@ -45,22 +45,6 @@ def pooled():
 def _visit(url, query="", keep_document=False):
     how = functools.partial(visitors.visit, query=query, keep_document=keep_document)
     return visitors.run_crowd(url, 1, 0.0, how=how)[0]
-
-
-def _teachers_link(lesson):
-    """The query in the address bar of a page that has opened lesson step ``lesson``:
-    every setting of the page (app.state.Explorer._write_url)."""
-    from bokeh.document import Document
-    from panel.io.state import set_curdoc
-
-    from app import query
-    from app.state import Explorer
-    with set_curdoc(Document()):
-        e = Explorer()
-        e.open_lesson(lesson)
-        link = urlencode(query.encode(e, Explorer.URL_PARAMS))
-        e.close()
-    return link
 
 
 #: what Panel's Location takes from the request of a page built for it; a pooled page's
@@ -126,7 +110,7 @@ def test_a_teachers_link_gets_a_pooled_page_with_its_settings(pooled, lesson):
     """The same document as the link built on request (``theme``, a key of the page's
     own, keeps a URL out of the pool; "default" is the page's theme anyway): every
     model, property and data buffer, the lesson step's run and its first frame drawn."""
-    link = _teachers_link(lesson)
+    link = teachers_link(lesson)
     assert pooled.wait_pool_full() == (SIZE, SIZE)
     before = pooled.pool_events()["handed out"]
     built = _visit(pooled.url, link + "&theme=default", keep_document=True)
@@ -134,6 +118,9 @@ def test_a_teachers_link_gets_a_pooled_page_with_its_settings(pooled, lesson):
     got = _visit(pooled.url, link, keep_document=True)
     assert pooled.pool_events()["handed out"] == before + 1
     assert got.error is None and built.error is None
+    # every stylesheet of the page is this server's, those the query added too (app.pool._patch_new_css)
+    sheets = re.findall(r'"url": "([^"]+\.css[^"]*)"', json.dumps(got.document["doc"]))
+    assert len(sheets) > 10 and [u for u in sheets if "://" in u] == []
     want, have = _as_seen(built.document, "&theme=default"), _as_seen(got.document)
     assert len(want[1]) > 5 and have[1] == want[1]  # every array: the run's first frame, its gauges
     assert len(want[0]) > 100_000

@@ -22,7 +22,7 @@ from app import cluster as cluster_mod
 from app import pool, visitors
 from app.cluster import start_cluster
 from app.devserver import free_port
-from conftest import Served
+from conftest import Served, teachers_link
 from liveness import LivenessProbe
 
 pytestmark = pytest.mark.browser  # needs nginx and chromium; `make test` installs both
@@ -39,13 +39,13 @@ def cluster():
     c.stop()
 
 
-def _crowd(url, n, within, hold=None):
-    return visitors.run_crowd(url, n, within, hold=hold)
+def _crowd(url, n, within, hold=None, query=""):
+    return visitors.run_crowd(url, n, within, hold=hold, query=query)
 
 
-def _one(how, url):
+def _one(how, url, **kw):
     """One visitor who comes, gets the page and leaves."""
-    return visitors.run_crowd(url, 1, 0.0, how=how)[0]
+    return visitors.run_crowd(url, 1, 0.0, how=how, **kw)[0]
 
 
 def _whole(v, reference):
@@ -146,6 +146,30 @@ def test_a_room_of_30_within_3_s_each_gets_the_whole_page(cluster):
     _report("30 visitors within 3 s (nginx, 2 processes)", visits, probe)
     assert [v for v in visits if not _whole(v, first)] == []
     # /liveness always answered, through the proxy, while the class arrived
+    assert probe.failures == [] and len(probe.times) > 10
+
+
+def test_a_room_of_30_on_a_teachers_link_with_its_settings_each_gets_the_whole_page(cluster):
+    """The link a teacher copies from the address bar holds every setting of the page:
+    pooled pages take it (app.pool), where each page was built on request before (a
+    room waited 13.2 s at the median, /liveness 3.5 s at p95)."""
+    link = teachers_link(2)
+    size = pool.pages_per_process(2)
+    assert [s.wait_pool_full() for s in cluster.served] == [(size, size)] * 2
+    handed = sum(s.pool_events()["handed out"] for s in cluster.served)
+    probe = LivenessProbe(cluster.url)
+    probe.start()
+    visits = _crowd(cluster.url, 30, 3.0, query=link)
+    probe.stop()
+    _report("30 visitors within 3 s on lesson 2's link (nginx, 2 processes)", visits, probe)
+    assert sum(s.pool_events()["handed out"] for s in cluster.served) == handed + 30
+    built = _one(visitors.visit, cluster.url, query=link + "&theme=default")  # the key keeps it out of the pool
+    assert built.error is None and FIGURES <= set(built.titles)
+    # whole: every figure, and the models of the page built for the link but for the theme's
+    # stylesheet a pane lists once it is updated (tests/server/test_pool.py compares the two
+    # documents model by model)
+    assert [v for v in visits if not _whole(v, visits[0])] == []
+    assert 0 <= visits[0].models - built.models <= 2
     assert probe.failures == [] and len(probe.times) > 10
 
 
