@@ -147,6 +147,25 @@ async def crowd(base_url, n, within, how=visit, **kw):
     return await asyncio.gather(*(one(k) for k in range(n)))
 
 
+def teachers_link(lesson):
+    """The query in the address bar of a page that has opened lesson step ``lesson``:
+    every setting of the page (app.state.Explorer._write_url): the link a class gets
+    when its teacher copies it."""
+    from urllib.parse import urlencode
+
+    from bokeh.document import Document
+    from panel.io.state import set_curdoc
+
+    from app import query
+    from app.state import Explorer
+    with set_curdoc(Document()):
+        e = Explorer()
+        e.open_lesson(lesson)
+        link = urlencode(query.encode(e, Explorer.URL_PARAMS))
+        e.close()
+    return link
+
+
 def summary(visits):
     """Median, p95 and max page time (s) of the visits that succeeded, and the failures."""
     import numpy as np

@@ -9,6 +9,8 @@ machine and prints:
   at 0.25 per second, so a 4 s window holds ~3 s of frames);
 - a room: 30 visitors within 3 s (app.visitors: the page, then its websocket
   and the whole document, as a browser does on the server), /liveness meanwhile;
+  then the same on a teacher's link: the address bar of a page at lesson step 2,
+  every setting of the page in its query;
 - arrivals: 100 visitors over 60 s, the memory per open page, and the memory
   and threads once they have left.
 Each part starts once the processes' page pools are full (app.pool): a server
@@ -112,6 +114,18 @@ def main():
         report("30 visitors within 3 s", room, probe)
         print(f"  server CPU for them: {cpu:.2f} s in all, {1000 * cpu / 30:.0f} ms per visitor "
               f"(page, websocket, document; /liveness meanwhile)")
+        time.sleep(20)  # the room's sessions are destroyed
+        link = visitors.teachers_link(2)
+        print(f"  ({pools_full()})")
+        probe = LivenessProbe(url)
+        probe.start()
+        cpu = sum(cpu_seconds(p) for p in pids)
+        room = visitors.run_crowd(url, 30, 3.0, query=link)
+        cpu = sum(cpu_seconds(p) for p in pids) - cpu
+        probe.stop()
+        report(f"30 visitors within 3 s on a teacher's link (lesson 2, every setting: {len(link)} characters)",
+               room, probe)
+        print(f"  server CPU for them: {cpu:.2f} s in all, {1000 * cpu / 30:.0f} ms per visitor")
         if not args.skip_arrivals:
             time.sleep(20)  # the room's sessions are destroyed
             print(f"  ({pools_full()}; ready pages per process: {[pool_state(p) for p in procs]})")

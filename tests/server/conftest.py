@@ -10,24 +10,6 @@ from app.devserver import (cpu_seconds, free_port, pool_events, pool_state, rss_
 from liveness import LivenessProbe
 
 
-def teachers_link(lesson):
-    """The query in the address bar of a page that has opened lesson step ``lesson``:
-    every setting of the page (app.state.Explorer._write_url), the link a class gets."""
-    from urllib.parse import urlencode
-
-    from bokeh.document import Document
-    from panel.io.state import set_curdoc
-
-    from app import query
-    from app.state import Explorer
-    with set_curdoc(Document()):
-        e = Explorer()
-        e.open_lesson(lesson)
-        link = urlencode(query.encode(e, Explorer.URL_PARAMS))
-        e.close()
-    return link
-
-
 class Served:
     """The server process: its URL, OS thread count, resident memory and CPU time."""
 

@@ -19,7 +19,7 @@ import solver
 from app import visitors
 from app.devserver import free_port, split_cpus, start_server, stop_server
 from canonical import canonical, without_defaults
-from conftest import Served, teachers_link
+from conftest import Served
 
 FIGURES = {"density ρ", "pressure p", "velocity u", "gauge velocities u(t)",
            "p-u plane: Hugoniot loci and impedance matches"}
@@ -110,7 +110,7 @@ def test_a_teachers_link_gets_a_pooled_page_with_its_settings(pooled, lesson):
     """The same document as the link built on request (``theme``, a key of the page's
     own, keeps a URL out of the pool; "default" is the page's theme anyway): every
     model, property and data buffer, the lesson step's run and its first frame drawn."""
-    link = teachers_link(lesson)
+    link = visitors.teachers_link(lesson)
     assert pooled.wait_pool_full() == (SIZE, SIZE)
     before = pooled.pool_events()["handed out"]
     built = _visit(pooled.url, link + "&theme=default", keep_document=True)

@@ -22,7 +22,7 @@ from app import cluster as cluster_mod
 from app import pool, visitors
 from app.cluster import start_cluster
 from app.devserver import free_port
-from conftest import Served, teachers_link
+from conftest import Served
 from liveness import LivenessProbe
 
 pytestmark = pytest.mark.browser  # needs nginx and chromium; `make test` installs both
@@ -153,7 +153,7 @@ def test_a_room_of_30_on_a_teachers_link_with_its_settings_each_gets_the_whole_p
     """The link a teacher copies from the address bar holds every setting of the page:
     pooled pages take it (app.pool), where each page was built on request before (a
     room waited 13.2 s at the median, /liveness 3.5 s at p95)."""
-    link = teachers_link(2)
+    link = visitors.teachers_link(2)
     size = pool.pages_per_process(2)
     assert [s.wait_pool_full() for s in cluster.served] == [(size, size)] * 2
     handed = sum(s.pool_events()["handed out"] for s in cluster.served)
