@@ -87,11 +87,7 @@ def patch_css(doc):
         dist_url = CDN_DIST
     for root in doc.roots:
         patch_model_css(root, dist_url=dist_url)
-    doc._sph1d_css = (dist_url, _model_ids(doc))
-
-
-def _model_ids(doc):
-    return frozenset(m.id for m in doc.models)
+    doc._sph1d_css = dist_url
 
 
 def _patch_css_again(doc):
@@ -102,23 +98,20 @@ def _patch_css_again(doc):
     same models once the update has recomputed them, in well under a millisecond."""
     from bokeh.models import ImportedStyleSheet
     from panel.io.resources import patch_stylesheet
-    dist_url, _ = doc._sph1d_css
     for model in doc.models:
         if isinstance(model, ImportedStyleSheet):
-            patch_stylesheet(model, dist_url)
-    doc._sph1d_css = (dist_url, _model_ids(doc))
+            patch_stylesheet(model, doc._sph1d_css)
 
 
 def _skip_done_css(original):
     """Panel's patch_model_css as its page GET calls it, without the walk over every
     model of a pooled page that patch_css did at build and that has not changed since
-    (app.snapshot) or since _patch_css_again ran (no model added since then): the
-    rewrite would find nothing to do, and the walk was ~34 ms of a pooled visitor's
+    (app.snapshot; a page that took a URL query is rewritten and serialised again
+    then, _take_query): the rewrite would find nothing to do, and the walk was ~34 ms of a pooled visitor's
     ~40 ms GET (py-spy, the room)."""
     def patch_model_css(root, dist_url):
         doc = root.document
-        done = getattr(doc, "_sph1d_css", None) if doc is not None else None
-        if done is not None and done[0] == dist_url and (snapshot.unchanged(doc) or done[1] == _model_ids(doc)):
+        if doc is not None and getattr(doc, "_sph1d_css", None) == dist_url and snapshot.unchanged(doc):
             return
         return original(root, dist_url=dist_url)
     return patch_model_css
@@ -311,6 +304,9 @@ def _take_query(doc, args):
         with set_curdoc(doc), doc.models.freeze():
             take(args)
         _patch_css_again(doc)
+        # serialised now, as at build: the websocket's reply would do it anyway, and the
+        # page's GET then skips Panel's stylesheet walk, as for an unchanged pooled page
+        snapshot.take(doc)
     except Exception:  # a bug: logged, and the visitor still gets the page, as far as it got
         log.exception("page pool: applying the URL query %r failed", sorted(args))
 

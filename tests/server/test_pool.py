@@ -115,8 +115,11 @@ def test_a_teachers_link_gets_a_pooled_page_with_its_settings(pooled, lesson):
     before = pooled.pool_events()["handed out"]
     built = _visit(pooled.url, link + "&theme=default", keep_document=True)
     assert pooled.pool_events()["handed out"] == before
+    as_built = pooled.log().count("sent as built (")
     got = _visit(pooled.url, link, keep_document=True)
     assert pooled.pool_events()["handed out"] == before + 1
+    # its document was serialised once the query was taken, and its websocket got that
+    assert pooled.log().count("sent as built (") == as_built + 1
     assert got.error is None and built.error is None
     # every stylesheet of the page is this server's, those the query added too (app.pool._patch_new_css)
     sheets = re.findall(r'"url": "([^"]+\.css[^"]*)"', json.dumps(got.document["doc"]))
@@ -127,7 +130,6 @@ def test_a_teachers_link_gets_a_pooled_page_with_its_settings(pooled, lesson):
     assert have[0] == want[0], _first_difference(want[0], have[0])
     from app.lessons import LESSONS
     assert LESSONS[lesson - 1]["title"].split("'")[0] in have[0]  # the step's caption is on the page
-    assert "serialised anew" in pooled.log()
     print(f"lesson {lesson}'s link ({len(link)} characters): {got.seconds:.3f} s from the pool, "
           f"{built.seconds:.3f} s built on request")
 
