@@ -165,11 +165,12 @@ def test_a_room_of_30_on_a_teachers_link_with_its_settings_each_gets_the_whole_p
     assert sum(s.pool_events()["handed out"] for s in cluster.served) == handed + 30
     built = _one(visitors.visit, cluster.url, query=link + "&theme=default")  # the key keeps it out of the pool
     assert built.error is None and FIGURES <= set(built.titles)
-    # whole: every figure, and the models of the page built for the link but for the theme's
-    # stylesheet a pane lists once it is updated (tests/server/test_pool.py compares the two
-    # documents model by model)
+    # whole: every figure, and the models of the page built for the link but for a stylesheet
+    # or two (a pane updated after its build lists the theme's sheet: one more under Panel
+    # 1.9, one fewer under 1.10; tests/server/test_pool.py compares the two documents model
+    # by model without them)
     assert [v for v in visits if not _whole(v, visits[0])] == []
-    assert 0 <= visits[0].models - built.models <= 2
+    assert abs(visits[0].models - built.models) <= 2
     assert probe.failures == [] and len(probe.times) > 10
 
 
