@@ -77,6 +77,54 @@ def cache_bokeh_defaults():
     descriptors.PropertyDescriptor._get_default = _get_default
 
 
+def serialise_set_properties_only():
+    """Once per process: Bokeh serialises a model by reading every one of its properties
+    (HasProps.query_properties_with_values) and only then drops those left at their
+    defaults: ~8,400 reads of unset properties for the ~1,200 it sends of a page's 385
+    models. This reads only the properties it sends: the ones set on the model, its
+    "unstable" (per-instance) defaults and a theme's values, in Bokeh's order, with
+    Bokeh's rule for unchanged containers. Any other query (with the defaults) is
+    Bokeh's own. The page serialises to the same JSON (tests/app/test_page_build.py);
+    a page's serialisation took ~25 ms against ~68 (2026-12-18, AMD EPYC), and a pooled
+    page that takes a teacher's link is serialised again for each visitor."""
+    from bokeh.core.has_props import HasProps
+    from bokeh.core.property.descriptors import UnsetValueError
+    from bokeh.core.property.wrappers import PropertyValueContainer
+    original = HasProps.query_properties_with_values
+    if getattr(original, "_sph1d_set_only", False):
+        return
+
+    def query_properties_with_values(self, query, *, include_defaults=True, include_undefined=False):
+        if include_defaults:
+            return original(self, query, include_defaults=True, include_undefined=include_undefined)
+        unstable = self._unstable_default_values
+        themed = self.themed_values() or {}
+        selected = self._property_values.keys() | unstable.keys() | themed.keys()
+        result = {}
+        for key in self.properties(_with_props=True):
+            if key not in selected:
+                continue
+            descriptor = self.lookup(key)
+            if not query(descriptor):
+                continue
+            try:
+                value = descriptor.get_value(self)
+            except UnsetValueError:
+                if not include_undefined:
+                    raise
+                from bokeh.core.property.singletons import Undefined
+                value = Undefined
+            else:
+                if key not in themed and key in unstable and isinstance(value, PropertyValueContainer):
+                    continue
+            result[key] = value
+        return result
+
+    query_properties_with_values._sph1d_set_only = True
+    query_properties_with_values.original = original
+    HasProps.query_properties_with_values = query_properties_with_values
+
+
 def tune_gc():
     """Once, after warm-up: make the cyclic GC cheap for a process that builds pages.
 

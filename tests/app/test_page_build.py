@@ -1,15 +1,17 @@
-"""The server's cache of Bokeh's property defaults (app.page.cache_bokeh_defaults):
-the page serialises to the same JSON as with Bokeh's own computation, a theme still
-overrides, and a mutable default is still new for every model."""
+"""The server's cache of Bokeh's property defaults (app.page.cache_bokeh_defaults) and
+its serialisation of set properties only (app.page.serialise_set_properties_only): the
+page serialises to the same JSON as with Bokeh's own code, a theme still overrides, a
+mutable default is still new for every model, and a default container is not sent."""
 
 import pytest
+from bokeh.core.has_props import HasProps
 from bokeh.core.property import bases, descriptors
 from bokeh.document import Document
-from bokeh.models import Plot, Title
+from bokeh.models import Plot, Span, Title
 from bokeh.themes import Theme
 from panel.io.state import set_curdoc
 
-from app.page import cache_bokeh_defaults
+from app.page import cache_bokeh_defaults, serialise_set_properties_only
 from canonical import canonical
 
 
@@ -47,3 +49,50 @@ def test_a_theme_still_overrides_and_a_mutable_default_is_new_per_model(cached):
     assert a.renderers == [] and a.renderers is not b.renderers
     a.renderers.append(Title())
     assert b.renderers == [] and Plot().renderers == []
+
+
+@pytest.fixture
+def set_only():
+    serialise_set_properties_only()
+    serialise_set_properties_only()  # idempotent: one wrapper
+    fast = HasProps.query_properties_with_values
+    assert fast._sph1d_set_only and not getattr(fast.original, "_sph1d_set_only", False)
+    return fast
+
+
+def _json_of(doc):
+    out = doc.to_json()
+    return canonical(out.content, [b.data for b in out.buffers])
+
+
+def test_the_page_serialises_the_same_reading_only_its_set_properties(set_only, monkeypatch, built_page):
+    """The same document, serialised by both: every model, attribute and buffer alike
+    (ids and buffers compared after canonical() renumbers them), and the attributes in
+    Bokeh's order."""
+    with built_page() as (doc, _, _), set_curdoc(doc):
+        fast = _json_of(doc)
+        order = [list(m.properties_with_values(include_defaults=False)) for m in doc.models]
+        monkeypatch.setattr(HasProps, "query_properties_with_values", set_only.original)
+        plain = _json_of(doc)
+        assert order == [list(m.properties_with_values(include_defaults=False)) for m in doc.models]
+    assert len(fast[0]) > 100_000 and len(fast[1]) >= 5
+    assert fast == plain
+
+
+def test_set_properties_only_keeps_bokehs_rules(set_only):
+    """A set value is sent, a default is not, a theme's value is, a per-instance default
+    model is, and a default list left untouched is not; with the defaults, every property."""
+    doc = Document()
+    doc.theme = Theme(json={"attrs": {"Title": {"text_font_size": "30px"}}})
+    title = Title(text="p")
+    plot = Plot(title=title)
+    doc.add_root(plot)
+    assert set(title.properties_with_values(include_defaults=False)) == {"text", "text_font_size"}
+    sent = plot.properties_with_values(include_defaults=False)
+    assert "title" in sent and "toolbar" in sent  # set, and a per-instance default model
+    assert "renderers" not in sent and "width" not in sent  # an untouched list, a default
+    plot.renderers.append(Span())  # the list changed: now sent
+    assert "renderers" in plot.properties_with_values(include_defaults=False)
+    everything = title.properties_with_values(include_defaults=True)
+    assert everything == set_only.original(title, lambda p: p.serialized, include_defaults=True)
+    assert len(everything) > 30
