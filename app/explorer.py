@@ -18,7 +18,7 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 import solver  # noqa: E402
 from app.state import Explorer  # noqa: E402
 from app import pool  # noqa: E402
-from app.page import cache_bokeh_defaults, serialise_set_properties_only, serve_page, tune_gc  # noqa: E402
+from app.page import serve_page, speed_up_bokeh, tune_gc  # noqa: E402
 from app.shared import SHARED  # noqa: E402
 from app.widgets import build_page  # noqa: E402
 
@@ -26,8 +26,7 @@ pn.extension(notifications=True, throttled=True)
 pn.config.throttled = True
 
 if not pn.state.cache.get("sph1d-warm"):
-    cache_bokeh_defaults()  # a page's unset Bokeh properties read cheaply (app.page)
-    serialise_set_properties_only()  # and not read at all when it is serialised
+    speed_up_bokeh()  # a page's Bokeh properties read, walked and serialised cheaply (app.page)
     solver.warm_up()
     SHARED.warm()  # the presets' and lessons' runs, computed once for every visitor
     tune_gc()

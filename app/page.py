@@ -125,6 +125,84 @@ def serialise_set_properties_only():
     HasProps.query_properties_with_values = query_properties_with_values
 
 
+def walk_set_references_only():
+    """Once per process: Bokeh finds a document's models (Document.models.recompute,
+    Model.references, select) by reading every property that may hold a model, on every
+    model, set or not: a page's walk reads ~9,000 of them, and it runs after each change
+    of the page's model graph, once in a page's build, 6 more times in Panel's template
+    (panel.io.model.remove_root) and in each of its Bokeh panes. A property left unset
+    whose default is a number, a text, a boolean, None or a tuple of them holds no
+    model, so the walk skips it; every other property is read as before (an unset
+    per-instance default, a Toolbar say, is made by that read, as in Bokeh's walk), in
+    Bokeh's order. The document holds the same models (tests/app/test_page_build.py)."""
+    from bokeh.model import util
+    original = util.visit_immediate_value_references
+    if getattr(original, "_sph1d_set_only", False):
+        return
+    from bokeh.core.has_props import HasProps
+    visit = util.visit_value_and_its_immediate_references
+    empty = {}  # (class, property name) -> True if its default holds no model
+
+    def holds_nothing(cls, name):
+        prop = cls.lookup(name).property
+        default = cls._overridden_defaults().get(name, prop._default)
+        ok = not callable(default) and (type(default) in _IMMUTABLE or (
+            type(default) is tuple and all(type(v) in _IMMUTABLE for v in default)))
+        empty[(cls, name)] = ok
+        return ok
+
+    def visit_immediate_value_references(value, visitor):
+        if not isinstance(value, HasProps):
+            return visit(value, visitor)
+        cls, set_values, unstable = type(value), value._property_values, value._unstable_default_values
+        themed = value.__dict__.get("__themed_values__") or ()  # HasProps.themed_values
+        for attr in value.properties_with_refs():
+            if attr in set_values:  # the reads of Bokeh's descriptor, without its calls
+                child = set_values[attr]
+            elif attr in themed:
+                child = getattr(value, attr)
+            elif attr in unstable:
+                child = unstable[attr]
+            else:
+                ok = empty.get((cls, attr))
+                if ok or (ok is None and holds_nothing(cls, attr)):
+                    continue
+                child = getattr(value, attr)
+            visit(child, visitor)
+
+    visit_immediate_value_references._sph1d_set_only = True
+    visit_immediate_value_references.original = original
+    util.visit_immediate_value_references = visit_immediate_value_references
+
+
+def read_themed_values_directly():
+    """Once per process: HasProps.themed_values is ``getattr(self, "__themed_values__",
+    None)``, and for the models without a theme's values (most) that getattr fails
+    through HasProps.__getattr__ and an AttributeError. Bokeh asks it for every
+    property it reads, sets or serialises; a read of the instance's dict gives the same
+    answer (the class has no such attribute) at a fraction of the cost: the page's
+    serialisation took 28.6 ms against 39.3 (median of 15, alternated, 2026-12-18)."""
+    from bokeh.core.has_props import HasProps
+    if getattr(HasProps.themed_values, "_sph1d_direct", False):
+        return
+    original = HasProps.themed_values
+
+    def themed_values(self):
+        return self.__dict__.get("__themed_values__")
+
+    themed_values._sph1d_direct = True
+    themed_values.original = original
+    HasProps.themed_values = themed_values
+
+
+def speed_up_bokeh():
+    """The four above, once per process (the server's start-up, app/explorer.py)."""
+    cache_bokeh_defaults()
+    serialise_set_properties_only()
+    walk_set_references_only()
+    read_themed_values_directly()
+
+
 def tune_gc():
     """Once, after warm-up: make the cyclic GC cheap for a process that builds pages.
 

@@ -11,7 +11,8 @@ Prints the median and the best of ``--builds`` builds, and the model count.
 ``--open N`` keeps N pages alive meanwhile (a server's open sessions), and the
 server's GC setting (app.page.tune_gc) applies unless ``--default-gc``.
 ``--bokeh-defaults`` leaves out the server's cache of Bokeh's property defaults, and
-``--bokeh-serialise`` its serialisation of set properties only (app.page).
+``--bokeh-serialise`` its serialisation of set properties only, its walk of set
+references only and its direct read of a model's theme values (app.page).
 Run: python benchmarks/page_build.py [--builds 15] [--open 0] [--default-gc] [--bokeh-defaults]
      [--bokeh-serialise] [--profile]
 """
@@ -33,7 +34,8 @@ import panel as pn  # noqa: E402
 from bokeh.document import Document  # noqa: E402
 from panel.io.state import set_curdoc  # noqa: E402
 
-from app.page import cache_bokeh_defaults, serialise_set_properties_only, serve_page, tune_gc  # noqa: E402
+from app.page import (cache_bokeh_defaults, read_themed_values_directly, serialise_set_properties_only,  # noqa: E402
+                      serve_page, tune_gc, walk_set_references_only)  # noqa: E402
 from app.state import Explorer  # noqa: E402
 from app.widgets import build_page  # noqa: E402
 
@@ -72,13 +74,15 @@ def main():
     parser.add_argument("--bokeh-defaults", action="store_true",
                         help="Bokeh's own default computation, without the server's cache (app.page)")
     parser.add_argument("--bokeh-serialise", action="store_true",
-                        help="Bokeh's own serialisation, which reads every property (app.page)")
+                        help="Bokeh's own serialisation and model walks, which read every property (app.page)")
     args = parser.parse_args()
     pn.extension(notifications=True)
     if not args.bokeh_defaults:
         cache_bokeh_defaults()
     if not args.bokeh_serialise:
         serialise_set_properties_only()
+        walk_set_references_only()
+        read_themed_values_directly()
     for _ in range(3):  # imports, caches, first-use costs
         build_once()
     if not args.default_gc:
@@ -89,7 +93,7 @@ def main():
     times = [r[0] for r in runs]
     gc_text = "default GC" if args.default_gc else "the server's GC settings"
     defaults = "Bokeh's own defaults" if args.bokeh_defaults else "cached Bokeh defaults"
-    defaults += ", Bokeh's serialisation" if args.bokeh_serialise else ", set properties serialised"
+    defaults += ", Bokeh's serialisation and walks" if args.bokeh_serialise else ", set properties serialised and walked"
     print(f"one page, {args.builds} builds after 3 warm-up builds, {args.open} pages open, {gc_text}, "
           f"{defaults} ({runs[0][1]} Bokeh models):")
     for k, name in enumerate(PHASES):

@@ -10,14 +10,15 @@ machine and prints:
 - a room: 30 visitors within 3 s (app.visitors: the page, then its websocket
   and the whole document, as a browser does on the server), /liveness meanwhile;
   then the same on a teacher's link: the address bar of a page at lesson step 2,
-  every setting of the page in its query;
+  every setting of the page in its query, and at step 4 (``--lessons``; step 4 shows
+  the side-by-side figure, which a pooled page builds when it takes the link);
 - arrivals: 100 visitors over 60 s, the memory per open page, and the memory
   and threads once they have left.
 Each part starts once the processes' page pools are full (app.pool): a server
 that was idle for a few seconds before the visitors came.
 ``--procs N`` sets the processes (default: one per core), ``--single`` serves one
 process without the proxy instead, ``--skip-arrivals`` leaves out the 60 s part.
-Run: python benchmarks/room.py [--procs 2] [--single] [--skip-arrivals]
+Run: python benchmarks/room.py [--procs 2] [--single] [--skip-arrivals] [--lessons 2,4]
 """
 
 import argparse
@@ -82,6 +83,8 @@ def main():
     parser.add_argument("--procs", type=int, default=0)
     parser.add_argument("--single", action="store_true", help="one process, no proxy")
     parser.add_argument("--skip-arrivals", action="store_true")
+    parser.add_argument("--lessons", default="2,4", type=lambda v: [int(k) for k in v.split(",") if k],
+                        help="the lesson steps whose teacher's link gets a room (default 2,4; '' for none)")
     args = parser.parse_args()
     port = free_port()
     t0 = time.perf_counter()
@@ -114,18 +117,19 @@ def main():
         report("30 visitors within 3 s", room, probe)
         print(f"  server CPU for them: {cpu:.2f} s in all, {1000 * cpu / 30:.0f} ms per visitor "
               f"(page, websocket, document; /liveness meanwhile)")
-        time.sleep(20)  # the room's sessions are destroyed
-        link = visitors.teachers_link(2)
-        print(f"  ({pools_full()})")
-        probe = LivenessProbe(url)
-        probe.start()
-        cpu = sum(cpu_seconds(p) for p in pids)
-        room = visitors.run_crowd(url, 30, 3.0, query=link)
-        cpu = sum(cpu_seconds(p) for p in pids) - cpu
-        probe.stop()
-        report(f"30 visitors within 3 s on a teacher's link (lesson 2, every setting: {len(link)} characters)",
-               room, probe)
-        print(f"  server CPU for them: {cpu:.2f} s in all, {1000 * cpu / 30:.0f} ms per visitor")
+        for lesson in args.lessons:
+            time.sleep(20)  # the last room's sessions are destroyed
+            link = visitors.teachers_link(lesson)
+            print(f"  ({pools_full()})")
+            probe = LivenessProbe(url)
+            probe.start()
+            cpu = sum(cpu_seconds(p) for p in pids)
+            room = visitors.run_crowd(url, 30, 3.0, query=link)
+            cpu = sum(cpu_seconds(p) for p in pids) - cpu
+            probe.stop()
+            report(f"30 visitors within 3 s on a teacher's link (lesson {lesson}, every setting: "
+                   f"{len(link)} characters)", room, probe)
+            print(f"  server CPU for them: {cpu:.2f} s in all, {1000 * cpu / 30:.0f} ms per visitor")
         if not args.skip_arrivals:
             time.sleep(20)  # the room's sessions are destroyed
             print(f"  ({pools_full()}; ready pages per process: {[pool_state(p) for p in procs]})")

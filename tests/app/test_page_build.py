@@ -1,7 +1,8 @@
-"""The server's cache of Bokeh's property defaults (app.page.cache_bokeh_defaults) and
-its serialisation of set properties only (app.page.serialise_set_properties_only): the
-page serialises to the same JSON as with Bokeh's own code, a theme still overrides, a
-mutable default is still new for every model, and a default container is not sent."""
+"""The server's ways around Bokeh's costs (app.page): the cache of property defaults,
+the serialisation of set properties only, the walk of set references only and the
+direct read of theme values. The page serialises to the same JSON and holds the same
+models as with Bokeh's own code, a theme still overrides, a mutable default is still new
+for every model, and a default container is not sent."""
 
 import pytest
 from bokeh.core.has_props import HasProps
@@ -11,7 +12,10 @@ from bokeh.models import Plot, Span, Title
 from bokeh.themes import Theme
 from panel.io.state import set_curdoc
 
-from app.page import cache_bokeh_defaults, serialise_set_properties_only
+from bokeh.model import util
+
+from app.page import (cache_bokeh_defaults, read_themed_values_directly, serialise_set_properties_only,
+                      walk_set_references_only)
 from canonical import canonical
 
 
@@ -96,3 +100,57 @@ def test_set_properties_only_keeps_bokehs_rules(set_only):
     everything = title.properties_with_values(include_defaults=True)
     assert everything == set_only.original(title, lambda p: p.serialized, include_defaults=True)
     assert len(everything) > 30
+
+
+def test_the_page_holds_the_same_models_walking_only_set_references(monkeypatch, built_page, explorer_factory):
+    """Bokeh's walk and the server's find the same models in the same order: on the
+    page, and after a lesson's step has added the side-by-side figure to it."""
+    walk_set_references_only()
+    walk_set_references_only()  # idempotent: one wrapper
+    fast = util.visit_immediate_value_references
+    assert fast._sph1d_set_only and not getattr(fast.original, "_sph1d_set_only", False)
+
+    def both(doc):
+        found = [m.id for m in util.collect_models(*doc.roots)]
+        monkeypatch.setattr(util, "visit_immediate_value_references", fast.original)
+        plain = [m.id for m in util.collect_models(*doc.roots)]
+        monkeypatch.setattr(util, "visit_immediate_value_references", fast)
+        return found, plain
+
+    with built_page() as (doc, explorer, _), set_curdoc(doc):
+        found, plain = both(doc)
+        assert len(found) > 300 and found == plain
+        assert set(found) == {m.id for m in doc.models}
+        explorer.open_lesson(4)  # side by side: a new figure of ~45 models
+        assert explorer.live.twin_figure is not None
+        again, plain = both(doc)
+        assert again == plain and len(again) >= len(found) + 40
+        assert explorer.live.twin_figure.id in again and set(again) == {m.id for m in doc.models}
+
+
+def test_the_walk_finds_a_model_set_later_and_one_in_a_default_list():
+    """A model set on a property and one appended to a list left at its default (a
+    per-instance default Bokeh made when the plot was made) are found; a plot's unset
+    numbers and texts are not read."""
+    walk_set_references_only()
+    plot, title, span = Plot(), Title(text="t"), Span()
+    found = util.collect_models(plot)
+    assert title not in found and span not in found and plot.toolbar in found
+    plot.title = title
+    plot.renderers.append(span)
+    found = util.collect_models(plot)
+    assert title in found and span in found
+
+
+def test_theme_values_read_directly_are_bokehs():
+    read_themed_values_directly()
+    read_themed_values_directly()
+    direct = HasProps.themed_values
+    assert direct._sph1d_direct and not getattr(direct.original, "_sph1d_direct", False)
+    doc = Document()
+    doc.theme = Theme(json={"attrs": {"Title": {"text_font_size": "30px"}}})
+    themed, plain = Title(), Title()
+    doc.add_root(Plot(title=themed))
+    assert themed.themed_values() == direct.original(themed) == {"text_font_size": "30px"}
+    assert plain.themed_values() is None and direct.original(plain) is None
+    assert themed.text_font_size == "30px" and plain.text_font_size == "13px"
