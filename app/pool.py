@@ -107,8 +107,8 @@ def _skip_done_css(original):
     """Panel's patch_model_css as its page GET calls it, without the walk over every
     model of a pooled page that patch_css did at build and that has not changed since
     (app.snapshot; a page that took a URL query is rewritten and serialised again
-    then, _take_query): the rewrite would find nothing to do, and the walk was ~34 ms of a pooled visitor's
-    ~40 ms GET (py-spy, the room)."""
+    then, _take_query): the rewrite would find nothing to do, and the walk was ~34 ms of
+    a pooled visitor's ~40 ms GET (py-spy, the room)."""
     def patch_model_css(root, dist_url):
         doc = root.document
         if doc is not None and getattr(doc, "_sph1d_css", None) == dist_url and snapshot.unchanged(doc):
@@ -216,20 +216,22 @@ class PagePool:
 
     # ----- handing out ---------------------------------------------------
     def wants(self, request, payload):
-        """True if this request may get a pooled page: the default page (no query).
-        ``payload``: the session token's payload (the page's query when a websocket
-        makes the session)."""
+        """The URL's query (query_of: {} for the default page) if this request may get
+        a pooled page, else None: the default page, or a query the app takes on a built
+        page (take_queries). ``payload``: the session token's payload (the page's query
+        when a websocket makes the session)."""
         if not self.docs or request is None:
-            return False
+            return None
         path = getattr(request, "path", "") or ""
         if path.rstrip("/") not in (APP_URL, APP_URL + "/ws"):
-            return False
+            return None
         args = query_of(request, payload)
-        return not args or (TAKES_QUERY is not None and TAKES_QUERY(args))
+        return args if not args or (TAKES_QUERY is not None and TAKES_QUERY(args)) else None
 
-    async def hand_out(self, session_id, request, token, payload):
+    async def hand_out(self, session_id, request, token, payload, args):
         """Make the session ``session_id`` from a pooled document, as Bokeh would
-        (Bokeh 3.9's create_session_if_needed, 3.10's _create_session)."""
+        (Bokeh 3.9's create_session_if_needed, 3.10's _create_session); ``args``, the
+        URL's query that ``wants`` accepted, applied to it first."""
         from bokeh.server.contexts import BokehSessionContext, _RequestProxy
         from bokeh.server.session import ServerSession
         from tornado import gen
@@ -250,7 +252,6 @@ class PagePool:
                 await context._application.on_session_created(ctx)
             except Exception as e:  # as Bokeh does: logged, the session still made
                 log.error("Failed to run session creation hooks %r", e, exc_info=True)
-            args = query_of(request, payload)
             if args:  # before the ServerSession: it takes the document's changes only under its lock
                 _take_query(doc, args)
             extra = {}
@@ -343,8 +344,9 @@ def install():
             if new:
                 pool.last_session = time.monotonic()
                 payload = get_token_payload(token) if token else {}
-                if pool.wants(request, payload):
-                    await pool.hand_out(session_id, request, token, payload)
+                args = pool.wants(request, payload)
+                if args is not None:
+                    await pool.hand_out(session_id, request, token, payload, args)
                 pool.schedule(IDLE_S)
         return await original_create(self, session_id, request, token)
 

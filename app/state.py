@@ -8,6 +8,7 @@ the playhead and sends the frame under it through a Pipe. The solver never
 waits for the browser, and frames of a cancelled run are never read.
 """
 
+import contextlib
 import io
 import logging
 import time
@@ -171,6 +172,7 @@ class Explorer(param.Parameterized):
         self._compare = None
         self._compare_sent = -1
         self._started = self._closed = False
+        self._batch, self._restart_due = 0, False  # _one_restart
         self._periodic = None
         self._ticking = False
         self._last_tick = None
@@ -205,7 +207,8 @@ class Explorer(param.Parameterized):
 
     @param.depends("preset", watch=True)
     def _on_preset(self):
-        self._apply_preset(self.preset)
+        with self._one_restart():
+            self._apply_preset(self.preset)
 
     @param.depends("impact_speed", "reference_density", *(f"material_{b}" for b in BODIES), watch=True)
     def _on_material(self):
@@ -243,8 +246,29 @@ class Explorer(param.Parameterized):
 
     @param.depends(*CONFIG_PARAMS, watch=True)
     def _on_config(self):
+        if self._batch:
+            self._restart_due = True
+            return
         self._write_url()
         self.restart()
+
+    @contextlib.contextmanager
+    def _one_restart(self):
+        """Several settings changed together (a preset, a lesson step, a URL's query)
+        restart the run once, at the end, with all of them: a lesson step restarted it
+        twice (its preset, then its settings), each time resetting every figure and
+        drawing a first frame, ~35 ms apiece for a teacher's link to step 4 (app.pool)."""
+        self._batch += 1
+        try:
+            yield
+        finally:
+            self._batch -= 1
+            if self._batch == 0 and self._restart_due:
+                self._restart_due = False
+                if self.live is not None:
+                    self.live.set_twin_visible(self.side_by_side)
+                self._write_url()
+                self.restart()
 
     # ----- URL ----------------------------------------------------------
     def apply_query(self, args):
@@ -252,13 +276,14 @@ class Explorer(param.Parameterized):
         ``lesson=N`` first applies step N's settings; the URL's other values win."""
         args = {k: v for k, v in args.items() if k not in PAGE_KEYS}
         updates, errors = query.parse(args, self, self.URL_PARAMS)
-        if updates.get("lesson"):
-            self.open_lesson(updates.pop("lesson"))
-        updates.pop("lesson", None)
-        if "preset" in updates:
-            self.preset = updates.pop("preset")
-        if updates:
-            self.param.update(**updates)
+        with self._one_restart():
+            if updates.get("lesson"):
+                self.open_lesson(updates.pop("lesson"))
+            updates.pop("lesson", None)
+            if "preset" in updates:
+                self.preset = updates.pop("preset")
+            if updates:
+                self.param.update(**updates)
         if errors:
             self._warn("; ".join(errors))
         return errors
@@ -293,9 +318,10 @@ class Explorer(param.Parameterized):
             return
         step = LESSONS[k - 1]
         settings = dict(step["settings"])
-        if "preset" in settings:  # first: a preset sets every control, the step then changes some
-            self.preset = settings.pop("preset")
-        self.param.update(**settings, lesson=k, lesson_caption=f"**{step['title']}**\n\n{step['caption']}")
+        with self._one_restart():
+            if "preset" in settings:  # first: a preset sets every control, the step then changes some
+                self.preset = settings.pop("preset")
+            self.param.update(**settings, lesson=k, lesson_caption=f"**{step['title']}**\n\n{step['caption']}")
         self._write_url()
 
     def next_lesson(self, *_):
@@ -453,6 +479,9 @@ class Explorer(param.Parameterized):
     @param.depends("side_by_side", watch=True)
     def _on_side_by_side(self):
         if self.live is None:
+            return
+        if self._batch:  # the batch's one restart shows the twin of its new run
+            self._restart_due = True
             return
         self._write_url()
         self.live.set_twin_visible(self.side_by_side)

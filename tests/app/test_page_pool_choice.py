@@ -26,19 +26,29 @@ def _payload(arguments):
 
 def test_the_default_page_gets_a_pooled_one_on_its_get_and_on_its_websocket():
     p = _pool()
-    assert p.wants(_request(), {})
-    assert p.wants(_request("/explorer/"), {})
-    assert p.wants(_request("/explorer/ws"), _payload({}))
-    assert p.wants(_request("/explorer", **{"bokeh-session-id": "abc"}), {})
+    assert p.wants(_request(), {}) == {}
+    assert p.wants(_request("/explorer/"), {}) == {}
+    assert p.wants(_request("/explorer/ws"), _payload({})) == {}
+    assert p.wants(_request("/explorer", **{"bokeh-session-id": "abc"}), {}) == {}  # Bokeh's own key dropped
 
 
 def test_a_query_another_path_or_an_empty_pool_goes_to_bokeh():
     p = _pool()
-    assert not p.wants(_request(preset="test-case"), {})
-    assert not p.wants(_request("/explorer/ws"), _payload({"preset": [b"test-case"]}))  # the page's query
-    assert not p.wants(_request("/sph1d/explorer"), {})  # behind a --prefix: built as usual
-    assert not p.wants(None, {})
-    assert not _pool(ready=0).wants(_request(), {})
+    assert p.wants(_request(preset="test-case"), {}) is None
+    assert p.wants(_request("/explorer/ws"), _payload({"preset": [b"test-case"]})) is None  # the page's query
+    assert p.wants(_request("/sph1d/explorer"), {}) is None  # behind a --prefix: built as usual
+    assert p.wants(None, {}) is None
+    assert _pool(ready=0).wants(_request(), {}) is None
+
+
+def test_a_query_the_app_takes_is_handed_on_as_it_came(monkeypatch):
+    """wants() returns the query it accepted (hand_out applies it): the page's query
+    from the websocket's token before the request's, Bokeh's session id left out."""
+    monkeypatch.setattr(pool, "TAKES_QUERY", lambda args: set(args) == {"lesson"})
+    p = _pool()
+    assert p.wants(_request(lesson="2", **{"bokeh-session-id": "abc"}), {}) == {"lesson": [b"2"]}
+    assert p.wants(_request("/explorer/ws"), _payload({"lesson": [b"4"]})) == {"lesson": [b"4"]}
+    assert p.wants(_request(preset="test-case"), {}) is None  # one the app does not take
 
 
 @pytest.mark.parametrize("value, size", [(None, 50), ("4", 4), ("0", 0), ("-3", 0), ("lots", 50)])

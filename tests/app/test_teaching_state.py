@@ -120,6 +120,34 @@ def test_the_lesson_steps_in_turn_on_a_page_whose_run_has_started(explorer_facto
             assert not e.live.twin_pane.visible
 
 
+def test_a_lesson_step_or_a_teachers_link_restarts_the_run_once(explorer_factory, monkeypatch):
+    """A step sets a preset and then its own settings, and a teacher's link sets every
+    control after the step: one restart each, with all of them (it was two per step),
+    and the twin shown or hidden as the new settings say."""
+    e = explorer_factory()
+    e.start()
+    restarts = []
+    original = e.restart
+    monkeypatch.setattr(e, "restart", lambda: (restarts.append(e.config()), original())[1])
+    for k in (4, 2, 4):
+        restarts.clear()
+        e.open_lesson(k)
+        step = LESSONS[k - 1]["settings"]
+        assert len(restarts) == 1 and e._record.config == restarts[0] == e.config()
+        assert e.config().t_end == step["t_end"] and e.config().density_term == step["density_term"]
+        assert e.live.twin_pane.visible == step["side_by_side"]
+        if step["side_by_side"]:
+            assert e._twin.config == dataclasses.replace(e.config(), density_term=not step["density_term"])
+    link = {"lesson": ["2"], "preset": ["al-glass-al"], "t_end": ["0.4"], "side_by_side": ["true"]}
+    restarts.clear()
+    assert e.apply_query(link) == []
+    assert len(restarts) == 1 and e.config().t_end == pytest.approx(0.4) and e.lesson == 2
+    assert e.live.twin_pane.visible and e._twin.config == dataclasses.replace(e.config(), density_term=False)
+    restarts.clear()
+    e.preset = "test-case"  # a preset from the menu sets every control: one restart too
+    assert len(restarts) == 1 and e._record.config == e.config()
+
+
 def test_lesson_from_the_url(explorer_factory):
     e = explorer_factory()
     assert e.apply_query({"lesson": "3", "theme": "dark"}) == []
