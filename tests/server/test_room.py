@@ -149,11 +149,13 @@ def test_a_room_of_30_within_3_s_each_gets_the_whole_page(cluster):
     assert probe.failures == [] and len(probe.times) > 10
 
 
-def test_a_room_of_30_on_a_teachers_link_with_its_settings_each_gets_the_whole_page(cluster):
+@pytest.mark.parametrize("lesson", [2, 4])
+def test_a_room_of_30_on_a_teachers_link_with_its_settings_each_gets_the_whole_page(cluster, lesson):
     """The link a teacher copies from the address bar holds every setting of the page:
     pooled pages take it (app.pool), where each page was built on request before (a
-    room waited 13.2 s at the median, /liveness 3.5 s at p95)."""
-    link = visitors.teachers_link(2)
+    room waited 13.2 s at the median, /liveness 3.5 s at p95). Lesson 4's page adds the
+    side-by-side figure when it takes the link."""
+    link = visitors.teachers_link(lesson)
     size = pool.pages_per_process(2)
     assert [s.wait_pool_full() for s in cluster.served] == [(size, size)] * 2
     handed = sum(s.pool_events()["handed out"] for s in cluster.served)
@@ -161,10 +163,12 @@ def test_a_room_of_30_on_a_teachers_link_with_its_settings_each_gets_the_whole_p
     probe.start()
     visits = _crowd(cluster.url, 30, 3.0, query=link)
     probe.stop()
-    _report("30 visitors within 3 s on lesson 2's link (nginx, 2 processes)", visits, probe)
+    _report(f"30 visitors within 3 s on lesson {lesson}'s link (nginx, 2 processes)", visits, probe)
     assert sum(s.pool_events()["handed out"] for s in cluster.served) == handed + 30
     built = _one(visitors.visit, cluster.url, query=link + "&theme=default")  # the key keeps it out of the pool
     assert built.error is None and FIGURES <= set(built.titles)
+    if lesson == 4:
+        assert any(t.startswith("pressure p, with the new term") for t in built.titles)  # the twin
     # whole: every figure, and the models of the page built for the link but for a stylesheet
     # or two (a pane updated after its build lists the theme's sheet: one more under Panel
     # 1.9, one fewer under 1.10; tests/server/test_pool.py compares the two documents model
