@@ -71,36 +71,34 @@ LATE_S = 0.05  # a fill callback this late means the loop still has work queued
 GAP_S = 0.3  # between two builds: the loop runs everything else at full speed meanwhile
 
 
-def patch_css(doc):
+def patch_css(doc, dist_url=None):
     """Panel's rewrite of the page's stylesheet URLs (its CDN's to this server's), which
     it does when it renders the page's HTML (panel.io.server.server_html_page_for_session,
     the visitor's GET): done at build, the pooled document is already the one the
     visitor gets, and so is its snapshot. Without it the snapshot kept the CDN's URLs,
-    and a browser of a pooled page asked the internet for Panel's 16 stylesheets."""
-    from bokeh.settings import settings
-    from panel.io.resources import CDN_DIST, LOCAL_DIST, patch_model_css
-    from panel.io.state import set_curdoc, state
-    if settings.resources(default="server") in ("server", "server-dev"):  # as Bokeh's server
-        with set_curdoc(doc):
-            dist_url = f"{state.rel_path}/{LOCAL_DIST}" if state.rel_path else LOCAL_DIST
-    else:
-        dist_url = CDN_DIST
-    for root in doc.roots:
-        patch_model_css(root, dist_url=dist_url)
-    doc._sph1d_css = dist_url
-
-
-def _patch_css_again(doc):
-    """patch_css after a pooled page took a URL query: Panel's update of a pane sets
-    stylesheets with its CDN's URLs again (3 of them for a lesson's link, on models that
-    patch_css had rewritten, and one new). Panel's patch_model_css walks the models from
-    the roots (~34 ms, in the page's GET); this loops over the document's models, the
-    same models once the update has recomputed them, in well under a millisecond."""
+    and a browser of a pooled page asked the internet for Panel's 16 stylesheets.
+    Called again after a page took a URL query (``dist_url``: the one found at build):
+    Panel's pane updates set stylesheets with its CDN's URLs again (3 for a lesson's
+    link, on models rewritten at build, and one new).
+    Panel's own rewrite walks the models from each root in a hold (~34 ms before
+    app.page's cheaper walk); this loops over the document's models, the same ones (the
+    index is current after a build or a query), in well under a millisecond. No hold:
+    the document has no session yet, and its snapshot is taken after."""
     from bokeh.models import ImportedStyleSheet
     from panel.io.resources import patch_stylesheet
+    if dist_url is None:
+        from bokeh.settings import settings
+        from panel.io.resources import CDN_DIST, LOCAL_DIST
+        from panel.io.state import set_curdoc, state
+        if settings.resources(default="server") in ("server", "server-dev"):  # as Bokeh's server
+            with set_curdoc(doc):
+                dist_url = f"{state.rel_path}/{LOCAL_DIST}" if state.rel_path else LOCAL_DIST
+        else:
+            dist_url = CDN_DIST
     for model in doc.models:
         if isinstance(model, ImportedStyleSheet):
-            patch_stylesheet(model, doc._sph1d_css)
+            patch_stylesheet(model, dist_url)
+    doc._sph1d_css = dist_url
 
 
 def _skip_done_css(original):
@@ -304,7 +302,7 @@ def _take_query(doc, args):
         # stylesheet list (3 of ~50 ms each for a lesson's link)
         with set_curdoc(doc), doc.models.freeze():
             take(args)
-        _patch_css_again(doc)
+        patch_css(doc, doc._sph1d_css)
         # serialised now, as at build: the websocket's reply would do it anyway, and the
         # page's GET then skips Panel's stylesheet walk, as for an unchanged pooled page
         snapshot.take(doc)

@@ -135,6 +135,11 @@ def test_a_pooled_pages_get_skips_panels_stylesheet_walk_only_while_it_is_unchan
     pool.patch_css(doc)
     assert sheets and not any(m.url.startswith(CDN_DIST) for m in sheets)
     assert all(m.url.startswith(LOCAL_DIST) for m in sheets if m.url.startswith(("http", "static")))
+    rewritten = {m.id: m.url for m in doc.models if isinstance(m, ImportedStyleSheet)}
+    from panel.io.resources import patch_model_css
+    for root in doc.roots:  # Panel's own rewrite finds nothing left to do
+        patch_model_css(root, dist_url=LOCAL_DIST)
+    assert {m.id: m.url for m in doc.models if isinstance(m, ImportedStyleSheet)} == rewritten
     snapshot.take(doc)
     for root in doc.roots:
         patch(root, dist_url=LOCAL_DIST)
