@@ -195,12 +195,28 @@ def read_themed_values_directly():
     HasProps.themed_values = themed_values
 
 
+def skip_error_diagnostics():
+    """Bokeh's own setting for its "expensive error diagnostics", off for the server
+    unless BOKEH_PERFORM_ERROR_DIAGNOSTICS says otherwise: with them on, every callback
+    registered with on_change is checked with inspect.signature (Panel registers ~330
+    per page), and a misspelt attribute gets close-match suggestions. Off, a page builds
+    in 382-403 ms against 402-425 (Explorer to get_root, medians of 12 alternated, two
+    processes, 2026-12-18). The app tests (tests/app) build the page with them on, so a
+    callback of the wrong signature still fails there."""
+    import os
+
+    from bokeh.settings import settings
+    if "BOKEH_PERFORM_ERROR_DIAGNOSTICS" not in os.environ:
+        settings.perform_error_diagnostics.set_value(False)
+
+
 def speed_up_bokeh():
-    """The four above, once per process (the server's start-up, app/explorer.py)."""
+    """The five above, once per process (the server's start-up, app/explorer.py)."""
     cache_bokeh_defaults()
     serialise_set_properties_only()
     walk_set_references_only()
     read_themed_values_directly()
+    skip_error_diagnostics()
 
 
 def tune_gc():

@@ -12,9 +12,10 @@ Prints the median and the best of ``--builds`` builds, and the model count.
 server's GC setting (app.page.tune_gc) applies unless ``--default-gc``.
 ``--bokeh-defaults`` leaves out the server's cache of Bokeh's property defaults, and
 ``--bokeh-serialise`` its serialisation of set properties only, its walk of set
-references only and its direct read of a model's theme values (app.page).
+references only and its direct read of a model's theme values, ``--bokeh-diagnostics``
+Bokeh's error diagnostics, which the server turns off (app.page).
 Run: python benchmarks/page_build.py [--builds 15] [--open 0] [--default-gc] [--bokeh-defaults]
-     [--bokeh-serialise] [--profile]
+     [--bokeh-serialise] [--bokeh-diagnostics] [--profile]
 """
 
 import argparse
@@ -35,7 +36,7 @@ from bokeh.document import Document  # noqa: E402
 from panel.io.state import set_curdoc  # noqa: E402
 
 from app.page import (cache_bokeh_defaults, read_themed_values_directly, serialise_set_properties_only,  # noqa: E402
-                      serve_page, tune_gc, walk_set_references_only)  # noqa: E402
+                      serve_page, skip_error_diagnostics, tune_gc, walk_set_references_only)  # noqa: E402
 from app.state import Explorer  # noqa: E402
 from app.widgets import build_page  # noqa: E402
 
@@ -73,6 +74,8 @@ def main():
     parser.add_argument("--profile", action="store_true", help="print the 30 costliest functions of one build")
     parser.add_argument("--bokeh-defaults", action="store_true",
                         help="Bokeh's own default computation, without the server's cache (app.page)")
+    parser.add_argument("--bokeh-diagnostics", action="store_true",
+                        help="Bokeh's error diagnostics on (callback signature checks; off in the server)")
     parser.add_argument("--bokeh-serialise", action="store_true",
                         help="Bokeh's own serialisation and model walks, which read every property (app.page)")
     args = parser.parse_args()
@@ -83,6 +86,8 @@ def main():
         serialise_set_properties_only()
         walk_set_references_only()
         read_themed_values_directly()
+    if not args.bokeh_diagnostics:
+        skip_error_diagnostics()
     for _ in range(3):  # imports, caches, first-use costs
         build_once()
     if not args.default_gc:
@@ -94,6 +99,7 @@ def main():
     gc_text = "default GC" if args.default_gc else "the server's GC settings"
     defaults = "Bokeh's own defaults" if args.bokeh_defaults else "cached Bokeh defaults"
     defaults += ", Bokeh's serialisation and walks" if args.bokeh_serialise else ", set properties serialised and walked"
+    defaults += ", Bokeh's error diagnostics" if args.bokeh_diagnostics else ", no error diagnostics"
     print(f"one page, {args.builds} builds after 3 warm-up builds, {args.open} pages open, {gc_text}, "
           f"{defaults} ({runs[0][1]} Bokeh models):")
     for k, name in enumerate(PHASES):

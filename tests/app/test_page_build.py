@@ -15,7 +15,7 @@ from panel.io.state import set_curdoc
 from bokeh.model import util
 
 from app.page import (cache_bokeh_defaults, read_themed_values_directly, serialise_set_properties_only,
-                      walk_set_references_only)
+                      skip_error_diagnostics, walk_set_references_only)
 from canonical import canonical
 
 
@@ -154,3 +154,23 @@ def test_theme_values_read_directly_are_bokehs():
     assert themed.themed_values() == direct.original(themed) == {"text_font_size": "30px"}
     assert plain.themed_values() is None and direct.original(plain) is None
     assert themed.text_font_size == "30px" and plain.text_font_size == "13px"
+
+
+def test_the_server_turns_bokehs_error_diagnostics_off_unless_told(monkeypatch):
+    """Off for the server (app.page.skip_error_diagnostics), on where the variable says so,
+    and on in these tests, which check every callback's signature as Bokeh does."""
+    from bokeh.settings import settings
+    monkeypatch.delenv("BOKEH_PERFORM_ERROR_DIAGNOSTICS", raising=False)
+    try:
+        assert settings.perform_error_diagnostics()
+        skip_error_diagnostics()
+        assert not settings.perform_error_diagnostics()
+        settings.perform_error_diagnostics.unset_value()
+        monkeypatch.setenv("BOKEH_PERFORM_ERROR_DIAGNOSTICS", "true")
+        skip_error_diagnostics()
+        assert settings.perform_error_diagnostics()
+    finally:
+        settings.perform_error_diagnostics.unset_value()
+    assert settings.perform_error_diagnostics()
+    with pytest.raises(ValueError, match="must have signature"):
+        Plot().on_change("width", lambda attr: None)  # checked again
