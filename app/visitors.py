@@ -39,6 +39,7 @@ class Visit:
     page_at: float | None = None  # the HTML arrived (GET); None for pull()
     doc_at: float | None = None  # the whole document arrived over the websocket
     models: int = 0
+    sheets: int = 0  # of the models, the stylesheets (Panel's pane updates add one or more)
     titles: list = field(default_factory=list)
     upstream: str | None = None  # the proxy's X-Sph1d-Replica header: which process served the page
     ws_upstream: str | None = None  # ... and which one took its websocket
@@ -62,6 +63,7 @@ def _walk(obj, visit):
     if isinstance(obj, dict):
         if obj.get("type") == "object" and "id" in obj:
             visit.models += 1
+            visit.sheets += str(obj.get("name", "")).endswith("StyleSheet")
             if obj.get("name") == "Title":
                 text = obj.get("attributes", {}).get("text")
                 if text:

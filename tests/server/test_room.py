@@ -169,12 +169,12 @@ def test_a_room_of_30_on_a_teachers_link_with_its_settings_each_gets_the_whole_p
     assert built.error is None and FIGURES <= set(built.titles)
     if lesson == 4:
         assert any(t.startswith("pressure p, with the new term") for t in built.titles)  # the twin
-    # whole: every figure, and the models of the page built for the link but for a stylesheet
-    # or two (a pane updated after its build lists the theme's sheet: one more under Panel
-    # 1.9, one fewer under 1.10; tests/server/test_pool.py compares the two documents model
-    # by model without them)
+    # whole: every figure, and the models of the page built for the link but for stylesheets
+    # (a pane updated after its build lists the theme's sheets: for lesson 2 one more under
+    # Panel 1.9, one fewer under 1.10, for lesson 4 up to 5; tests/server/test_pool.py
+    # compares the two documents model by model without them)
     assert [v for v in visits if not _whole(v, visits[0])] == []
-    assert abs(visits[0].models - built.models) <= 2
+    assert visits[0].models - visits[0].sheets == built.models - built.sheets
     assert probe.failures == [] and len(probe.times) > 10
 
 
