@@ -85,8 +85,9 @@ def serialise_set_properties_only():
     "unstable" (per-instance) defaults and a theme's values, in Bokeh's order, with
     Bokeh's rule for unchanged containers. Any other query (with the defaults) is
     Bokeh's own. The page serialises to the same JSON (tests/app/test_page_build.py);
-    a page's serialisation took ~25 ms against ~68 (2026-12-18, AMD EPYC), and a pooled
-    page that takes a teacher's link is serialised again for each visitor."""
+    its serialisation took 37 ms against 61 (27-28 ms with the two below; 2026-12-18,
+    AMD EPYC), and a pooled page that takes a teacher's link is serialised again for
+    each visitor."""
     from bokeh.core.has_props import HasProps
     from bokeh.core.property.descriptors import UnsetValueError
     from bokeh.core.property.wrappers import PropertyValueContainer
