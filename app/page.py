@@ -18,6 +18,12 @@ def serve_page(page, doc, title=None):
 _IMMUTABLE = (int, float, str, bool, type(None))
 
 
+def _immutable(value):
+    """A number, a text, a boolean, None, or a tuple of them: the same value every time,
+    and no model inside."""
+    return type(value) in _IMMUTABLE or (type(value) is tuple and all(type(v) in _IMMUTABLE for v in value))
+
+
 def cache_bokeh_defaults():
     """Once per process: Bokeh computes a property's default anew on every read of an
     unset property (Property.themed_default: copy, validate, transform), ~22,000 times
@@ -44,7 +50,7 @@ def cache_bokeh_defaults():
         if hit is not None:
             return hit[0]
         value = original(self, cls, name, theme_overrides, no_eval=no_eval)
-        if type(value) in _IMMUTABLE or (type(value) is tuple and all(type(v) in _IMMUTABLE for v in value)):
+        if _immutable(value):
             kept[key] = (value,)
         return value
 
@@ -147,8 +153,7 @@ def walk_set_references_only():
     def holds_nothing(cls, name):
         prop = cls.lookup(name).property
         default = cls._overridden_defaults().get(name, prop._default)
-        ok = not callable(default) and (type(default) in _IMMUTABLE or (
-            type(default) is tuple and all(type(v) in _IMMUTABLE for v in default)))
+        ok = not callable(default) and _immutable(default)
         empty[(cls, name)] = ok
         return ok
 
@@ -156,7 +161,7 @@ def walk_set_references_only():
         if not isinstance(value, HasProps):
             return visit(value, visitor)
         cls, set_values, unstable = type(value), value._property_values, value._unstable_default_values
-        themed = value.__dict__.get("__themed_values__") or ()  # HasProps.themed_values
+        themed = value.themed_values() or ()
         for attr in value.properties_with_refs():
             if attr in set_values:  # the reads of Bokeh's descriptor, without its calls
                 child = set_values[attr]
@@ -211,13 +216,19 @@ def skip_error_diagnostics():
         settings.perform_error_diagnostics.set_value(False)
 
 
-def speed_up_bokeh():
-    """The five above, once per process (the server's start-up, app/explorer.py)."""
-    cache_bokeh_defaults()
-    serialise_set_properties_only()
-    walk_set_references_only()
-    read_themed_values_directly()
-    skip_error_diagnostics()
+def speed_up_bokeh(defaults=True, serialisation=True, diagnostics=True):
+    """The five above, once per process (the server's start-up, app/explorer.py).
+    benchmarks/page_build.py leaves parts out to measure them: ``defaults`` the cache
+    of defaults, ``serialisation`` the set-only serialisation and walk and the direct
+    theme values, ``diagnostics`` turning Bokeh's error diagnostics off."""
+    if defaults:
+        cache_bokeh_defaults()
+    if serialisation:
+        serialise_set_properties_only()
+        walk_set_references_only()
+        read_themed_values_directly()
+    if diagnostics:
+        skip_error_diagnostics()
 
 
 def tune_gc():

@@ -35,8 +35,7 @@ import panel as pn  # noqa: E402
 from bokeh.document import Document  # noqa: E402
 from panel.io.state import set_curdoc  # noqa: E402
 
-from app.page import (cache_bokeh_defaults, read_themed_values_directly, serialise_set_properties_only,  # noqa: E402
-                      serve_page, skip_error_diagnostics, tune_gc, walk_set_references_only)  # noqa: E402
+from app.page import serve_page, speed_up_bokeh, tune_gc  # noqa: E402
 from app.state import Explorer  # noqa: E402
 from app.widgets import build_page  # noqa: E402
 
@@ -80,14 +79,8 @@ def main():
                         help="Bokeh's own serialisation and model walks, which read every property (app.page)")
     args = parser.parse_args()
     pn.extension(notifications=True)
-    if not args.bokeh_defaults:
-        cache_bokeh_defaults()
-    if not args.bokeh_serialise:
-        serialise_set_properties_only()
-        walk_set_references_only()
-        read_themed_values_directly()
-    if not args.bokeh_diagnostics:
-        skip_error_diagnostics()
+    speed_up_bokeh(defaults=not args.bokeh_defaults, serialisation=not args.bokeh_serialise,
+                   diagnostics=not args.bokeh_diagnostics)
     for _ in range(3):  # imports, caches, first-use costs
         build_once()
     if not args.default_gc:

@@ -8,11 +8,10 @@ import pytest
 from bokeh.core.has_props import HasProps
 from bokeh.core.property import bases, descriptors
 from bokeh.document import Document
+from bokeh.model import util
 from bokeh.models import Plot, Span, Title
 from bokeh.themes import Theme
 from panel.io.state import set_curdoc
-
-from bokeh.model import util
 
 from app.page import (cache_bokeh_defaults, read_themed_values_directly, serialise_set_properties_only,
                       skip_error_diagnostics, walk_set_references_only)
@@ -102,7 +101,7 @@ def test_set_properties_only_keeps_bokehs_rules(set_only):
     assert len(everything) > 30
 
 
-def test_the_page_holds_the_same_models_walking_only_set_references(monkeypatch, built_page, explorer_factory):
+def test_the_page_holds_the_same_models_walking_only_set_references(monkeypatch, built_page):
     """Bokeh's walk and the server's find the same models in the same order: on the
     page, and after a lesson's step has added the side-by-side figure to it."""
     walk_set_references_only()
