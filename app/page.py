@@ -35,12 +35,23 @@ def cache_bokeh_defaults():
     a function) go through Bokeh's code as before. The page serialises to the same
     JSON (tests/app/test_page_build.py). A page's build took 562 ms against 701 with
     Bokeh's own code (median of 20, alternated in one process, 2026-12-18; 601 ms with
-    the first cache alone); its serialisation ~60 ms against ~140."""
+    the first cache alone); its serialisation ~60 ms against ~140.
+
+    A default that is an empty list, dict or set (``tags``, ``js_event_callbacks``,
+    ``js_property_callbacks``, ``subscribed_events``, ``stylesheets``, ...) is a new
+    container on every model: Bokeh makes it for each of them when the model is made
+    (HasProps.__init__ fills its per-instance defaults), ~5,500 times per page, each a
+    copy, a validation and a wrap. Once the first one is known to be an empty Bokeh
+    container from an empty, non-function default, the next is a new empty container
+    of that type at once (Bokeh's own code then registers its owner as before)."""
     from bokeh.core.property import bases
     original = bases.Property.themed_default
     if getattr(original, "_sph1d_cached", False):
         return
+    from bokeh.core.property.wrappers import PropertyValueDict, PropertyValueList, PropertyValueSet
     kept = {}
+    empty = {}  # key -> the container type of a default that is an empty list, dict or set
+    containers = (PropertyValueList, PropertyValueDict, PropertyValueSet)
 
     def themed_default(self, cls, name, theme_overrides, *, no_eval=False):
         if theme_overrides is not None and name in theme_overrides:
@@ -49,9 +60,16 @@ def cache_bokeh_defaults():
         hit = kept.get(key)
         if hit is not None:
             return hit[0]
+        fresh = empty.get(key)
+        if fresh is not None:
+            return fresh()
         value = original(self, cls, name, theme_overrides, no_eval=no_eval)
         if _immutable(value):
             kept[key] = (value,)
+        elif type(value) in containers and not value:
+            raw = cls._overridden_defaults().get(name, self._default)
+            if type(raw) in (list, dict, set) and not raw:  # not a function's value: empty every time
+                empty[key] = type(value)
         return value
 
     themed_default._sph1d_cached = True

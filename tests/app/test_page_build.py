@@ -2,7 +2,7 @@
 the serialisation of set properties only, the walk of set references only and the
 direct read of theme values. The page serialises to the same JSON and holds the same
 models as with Bokeh's own code, a theme still overrides, a mutable default is still new
-for every model, and a default container is not sent."""
+for every model (an empty one made at once), and a default container is not sent."""
 
 import pytest
 from bokeh.core.has_props import HasProps
@@ -52,6 +52,47 @@ def test_a_theme_still_overrides_and_a_mutable_default_is_new_per_model(cached):
     assert a.renderers == [] and a.renderers is not b.renderers
     a.renderers.append(Title())
     assert b.renderers == [] and Plot().renderers == []
+
+
+def test_an_empty_default_container_is_a_new_bokeh_container_per_model(cached):
+    from bokeh.core.properties import Dict, Int, List, Override, String
+    from bokeh.core.property.wrappers import PropertyValueDict, PropertyValueList, PropertyValueSet
+    from bokeh.model import Model
+
+    Span()  # its empty defaults are computed; from now on they are made at once
+    computed = []
+    original = bases.Property.prepare_value
+    with pytest.MonkeyPatch.context() as m:
+        m.setattr(bases.Property, "prepare_value",
+                  lambda self, owner, name, value, **kw: computed.append(name) or original(self, owner, name, value, **kw))
+        made = [Span() for _ in range(3)]
+    assert not {"tags", "js_property_callbacks", "subscribed_events"} & set(computed)
+    a, b = made[1], made[2]
+    for name, kind in (("tags", PropertyValueList), ("js_property_callbacks", PropertyValueDict),
+                       ("subscribed_events", PropertyValueSet)):
+        assert type(getattr(a, name)) is kind and getattr(a, name) is not getattr(b, name)
+        assert getattr(a, name) == kind() and name not in a._property_values
+    changes = []
+    a.on_change("tags", lambda attr, old, new: changes.append((attr, list(new))))
+    a.tags.append("x")  # its owner is registered: the change is an event, the other model's list untouched
+    assert changes == [("tags", ["x"])] and b.tags == [] and Span().tags == []
+
+    class Filled(Model):  # a default that is not empty, and one overridden by a subclass
+        __implementation__ = None
+        numbers = List(Int, default=[1, 2])
+        names = Dict(String, Int)
+
+    class Overridden(Filled):
+        __implementation__ = None
+        names = Override(default={"k": 3})
+
+    assert [Filled().numbers for _ in range(3)] == [[1, 2]] * 3
+    assert [Filled().names for _ in range(3)] == [{}] * 3 and [Overridden().names for _ in range(3)] == [{"k": 3}] * 3
+    doc = Document()  # a theme's value for an empty-default container still wins
+    doc.theme = Theme(json={"attrs": {"Span": {"tags": ["themed"]}}})
+    themed = Span()
+    doc.add_root(Plot(renderers=[], center=[themed]))
+    assert themed.tags == ["themed"] and Span().tags == []
 
 
 @pytest.fixture
