@@ -100,6 +100,23 @@ def cache_bokeh_defaults():
     _get_default.original = original_get
     descriptors.PropertyDescriptor._get_default = _get_default
 
+    # whether a property's default is per instance (a function, a model): Bokeh asks it of
+    # every property of every new model (HasProps.__init__, ~13,500 times per page) and
+    # again on reads; the answer depends only on the property and the model's class
+    # (its __overridden_defaults__, fixed when the class is made)
+    original_unstable = descriptors.PropertyDescriptor.has_unstable_default
+    unstable = {}  # (id(descriptor), class) -> the answer
+
+    def has_unstable_default(self, obj):
+        key = (id(self), type(obj))  # the descriptor lives as long as the class, which the key holds
+        hit = unstable.get(key)
+        if hit is None:
+            hit = unstable[key] = original_unstable(self, obj)
+        return hit
+
+    has_unstable_default.original = original_unstable
+    descriptors.PropertyDescriptor.has_unstable_default = has_unstable_default
+
 
 def serialise_set_properties_only():
     """Once per process: Bokeh serialises a model by reading every one of its properties
@@ -159,14 +176,39 @@ def walk_set_references_only():
     whose default is a number, a text, a boolean, None or a tuple of them holds no
     model, so the walk skips it; every other property is read as before (an unset
     per-instance default, a Toolbar say, is made by that read, as in Bokeh's walk), in
-    Bokeh's order. The document holds the same models (tests/app/test_page_build.py)."""
+    Bokeh's order, and the values read are visited without the import Bokeh's visit
+    runs each time. The document holds the same models (tests/app/test_page_build.py)."""
     from bokeh.model import util
     original = util.visit_immediate_value_references
     if getattr(original, "_sph1d_set_only", False):
         return
     from bokeh.core.has_props import HasProps
-    visit = util.visit_value_and_its_immediate_references
+    from bokeh.model import Model
+    from bokeh.util.dataclasses import entries, is_dataclass
     empty = {}  # (class, property name) -> True if its default holds no model
+    scalars = {int, float, str, bool, type(None)}
+
+    def visit(obj, visitor):
+        # Bokeh's visit_value_and_its_immediate_references, without the import it runs
+        # on every call (~8,400 per page), and with None and booleans returned at once
+        typ = type(obj)
+        if typ in scalars:
+            return
+        if typ is list or issubclass(typ, (list, tuple)):
+            for item in obj:
+                visit(item, visitor)
+        elif issubclass(typ, dict):
+            for key, item in obj.items():
+                visit(key, visitor)
+                visit(item, visitor)
+        elif issubclass(typ, HasProps):
+            if issubclass(typ, Model):
+                visitor(obj)
+            else:
+                visit_immediate_value_references(obj, visitor)
+        elif is_dataclass(obj):
+            for _, item in entries(obj):
+                visit(item, visitor)
 
     def holds_nothing(cls, name):
         prop = cls.lookup(name).property

@@ -36,6 +36,8 @@ def test_the_page_serialises_the_same_with_the_cache(cached, monkeypatch, built_
     with_cache = _page_json(built_page)
     monkeypatch.setattr(bases.Property, "themed_default", cached.original)
     monkeypatch.setattr(descriptors.PropertyDescriptor, "_get_default", descriptors.PropertyDescriptor._get_default.original)
+    monkeypatch.setattr(descriptors.PropertyDescriptor, "has_unstable_default",
+                        descriptors.PropertyDescriptor.has_unstable_default.original)
     plain, again = _page_json(built_page), _page_json(built_page)
     assert plain == again  # the canonical form is a fair comparison
     assert len(with_cache) > 100_000 and with_cache == plain
