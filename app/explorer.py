@@ -18,7 +18,7 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 import solver  # noqa: E402
 from app.state import Explorer  # noqa: E402
 from app import pool  # noqa: E402
-from app.page import serve_page, speed_up_bokeh, tune_gc, unvalidated  # noqa: E402
+from app.page import serve_page, speed_up_bokeh, tune_gc  # noqa: E402
 from app.shared import SHARED  # noqa: E402
 from app.widgets import build_page  # noqa: E402
 
@@ -33,13 +33,11 @@ if not pn.state.cache.get("sph1d-warm"):
     pool.install()  # default pages built while the server is idle
     pn.state.cache["sph1d-warm"] = True
 
-with unvalidated():  # the same page, ~20 ms sooner (app.page)
-    explorer = Explorer()
+explorer = Explorer()
 if pn.state.curdoc is not None and pn.state.curdoc.session_context is not None:
-    explorer.apply_query(pn.state.session_args)  # a visitor's values: Bokeh checks them
+    explorer.apply_query(pn.state.session_args)
     explorer.attach()
-with unvalidated():
-    page = build_page(explorer)
-    if pn.state.curdoc is not None:
-        serve_page(page, pn.state.curdoc, title="sph1d explorer")
+page = build_page(explorer)
+if pn.state.curdoc is not None:
+    serve_page(page, pn.state.curdoc, title="sph1d explorer")
     pool.take_queries(pn.state.curdoc, explorer.take_query, Explorer.takes_query)

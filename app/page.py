@@ -1,6 +1,5 @@
 """Putting a built page into a session's document cheaply."""
 
-import contextlib
 import ctypes
 import gc
 
@@ -14,49 +13,6 @@ def serve_page(page, doc, title=None):
     with doc.models.freeze():
         page.server_doc(doc, title=title)
     return doc
-
-
-_UNCHECKED = [False]
-
-
-def unvalidated():
-    """``with unvalidated():`` a page built without Bokeh's type checks where they can
-    only refuse: every value the page's code and Panel set on a Bokeh model (~3,200 per
-    page) is checked against its property's type, ~20 ms of a page's build. A property
-    that accepts other types and converts them (a figure's title given as a text, a
-    Title model made of it; Panel's notifications, its data models) is still checked,
-    since the check is what finds the conversion; every other property takes its value
-    as it would once checked. The page serialises to the same JSON built either way
-    (tests/app/test_page_build.py: the default page, a lesson's, a preset's and a
-    refused query's; tests/server/test_pool.py: a refused query's notification). Bokeh's own switch (Property._should_validate) is
-    turned off for each of those calls alone; the event loop runs nothing else during a
-    build (it does not wait), and nothing else sets Bokeh properties from a thread."""
-    from bokeh.core.property.bases import Property
-    original = Property.prepare_value
-    if not getattr(original, "_sph1d_unchecked", False):
-        def prepare_value(self, owner, name, value, *, hint=None):
-            if _UNCHECKED[0] and not self.alternatives and Property._should_validate:
-                Property._should_validate = False
-                try:
-                    return original(self, owner, name, value, hint=hint)
-                finally:
-                    Property._should_validate = True
-            return original(self, owner, name, value, hint=hint)
-
-        prepare_value._sph1d_unchecked = True
-        prepare_value.original = original
-        Property.prepare_value = prepare_value
-    return _unchecked()
-
-
-@contextlib.contextmanager
-def _unchecked():
-    before = _UNCHECKED[0]
-    _UNCHECKED[0] = True
-    try:
-        yield
-    finally:
-        _UNCHECKED[0] = before
 
 
 _IMMUTABLE = (int, float, str, bool, type(None))

@@ -13,14 +13,12 @@ server's GC setting (app.page.tune_gc) applies unless ``--default-gc``.
 ``--bokeh-defaults`` leaves out the server's cache of Bokeh's property defaults, and
 ``--bokeh-serialise`` its serialisation of set properties only, its walk of set
 references only and its direct read of a model's theme values, ``--bokeh-diagnostics``
-Bokeh's error diagnostics, which the server turns off, ``--bokeh-validation`` Bokeh's
-property validation in the build, which the server leaves out (app.page).
+Bokeh's error diagnostics, which the server turns off (app.page).
 Run: python benchmarks/page_build.py [--builds 15] [--open 0] [--default-gc] [--bokeh-defaults]
-     [--bokeh-serialise] [--bokeh-diagnostics] [--bokeh-validation] [--profile]
+     [--bokeh-serialise] [--bokeh-diagnostics] [--profile]
 """
 
 import argparse
-import contextlib
 import cProfile
 import os
 import pstats
@@ -37,7 +35,7 @@ import panel as pn  # noqa: E402
 from bokeh.document import Document  # noqa: E402
 from panel.io.state import set_curdoc  # noqa: E402
 
-from app.page import serve_page, speed_up_bokeh, tune_gc, unvalidated  # noqa: E402
+from app.page import serve_page, speed_up_bokeh, tune_gc  # noqa: E402
 from app.state import Explorer  # noqa: E402
 from app.widgets import build_page  # noqa: E402
 
@@ -47,22 +45,17 @@ PHASES = ("Explorer", "build_page", "get_root (server_doc)", "serialise (to_json
 OPEN = []  # the pages kept alive (--open)
 
 
-VALIDATED = []  # --bokeh-validation: Bokeh's property validation in the build, as it was
-
-
 def build_once(keep=False):
-    """One page as a session gets it (app/explorer.py); returns (seconds per phase,
-    model count)."""
+    """One page as a session gets it; returns (seconds per phase, model count)."""
     doc = Document()
     marks = [time.perf_counter()]
     with set_curdoc(doc):
-        with contextlib.nullcontext() if VALIDATED else unvalidated():
-            explorer = Explorer()
-            marks.append(time.perf_counter())
-            page = build_page(explorer)
-            marks.append(time.perf_counter())
-            serve_page(page, doc)
-            marks.append(time.perf_counter())
+        explorer = Explorer()
+        marks.append(time.perf_counter())
+        page = build_page(explorer)
+        marks.append(time.perf_counter())
+        serve_page(page, doc)
+        marks.append(time.perf_counter())
         doc.to_json()
         marks.append(time.perf_counter())
     if keep:
@@ -84,10 +77,7 @@ def main():
                         help="Bokeh's error diagnostics on (callback signature checks; off in the server)")
     parser.add_argument("--bokeh-serialise", action="store_true",
                         help="Bokeh's own serialisation and model walks, which read every property (app.page)")
-    parser.add_argument("--bokeh-validation", action="store_true",
-                        help="Bokeh's property validation on while the page is built (off in the server)")
     args = parser.parse_args()
-    VALIDATED.extend([True] if args.bokeh_validation else [])
     pn.extension(notifications=True)
     speed_up_bokeh(defaults=not args.bokeh_defaults, serialisation=not args.bokeh_serialise,
                    diagnostics=not args.bokeh_diagnostics)
@@ -103,7 +93,6 @@ def main():
     defaults = "Bokeh's own defaults" if args.bokeh_defaults else "cached Bokeh defaults"
     defaults += ", Bokeh's serialisation and walks" if args.bokeh_serialise else ", set properties serialised and walked"
     defaults += ", Bokeh's error diagnostics" if args.bokeh_diagnostics else ", no error diagnostics"
-    defaults += ", validated" if args.bokeh_validation else ", unvalidated"
     print(f"one page, {args.builds} builds after 3 warm-up builds, {args.open} pages open, {gc_text}, "
           f"{defaults} ({runs[0][1]} Bokeh models):")
     for k, name in enumerate(PHASES):

@@ -4,9 +4,6 @@ direct read of theme values. The page serialises to the same JSON and holds the 
 models as with Bokeh's own code, a theme still overrides, a mutable default is still new
 for every model (an empty one made at once), and a default container is not sent."""
 
-import contextlib
-
-import panel as pn
 import pytest
 from bokeh.core.has_props import HasProps
 from bokeh.core.property import bases, descriptors
@@ -17,8 +14,7 @@ from bokeh.themes import Theme
 from panel.io.state import set_curdoc
 
 from app.page import (cache_bokeh_defaults, list_synced_params_once, read_themed_values_directly,
-                      serialise_set_properties_only, serve_page, skip_error_diagnostics, unvalidated,
-                      walk_set_references_only)
+                      serialise_set_properties_only, skip_error_diagnostics, walk_set_references_only)
 from canonical import canonical
 
 
@@ -220,46 +216,6 @@ def test_the_server_turns_bokehs_error_diagnostics_off_unless_told(monkeypatch):
     assert settings.perform_error_diagnostics()
     with pytest.raises(ValueError, match="must have signature"):
         Plot().on_change("width", lambda attr: None)  # checked again
-
-
-def _served_page(validated, query):
-    """The page as app/explorer.py builds it: the Explorer and the page itself with
-    Bokeh's refusing checks left out unless ``validated``, the visitor's query between
-    them. Returns (canonical JSON, the query's errors). (A refused query's notification,
-    which only a served session shows, is in tests/server/test_pool.py.)"""
-    from app.state import Explorer
-    from app.widgets import build_page
-    checked = contextlib.nullcontext if validated else unvalidated
-    doc = Document()
-    with set_curdoc(doc):
-        with checked():
-            e = Explorer(preset="test-case")
-        errors = e.apply_query(query)
-        with checked():
-            page = build_page(e)
-            serve_page(page, doc)
-        text = canonical(doc.to_json().content)[0]
-    e.close()
-    pn.state.reset()
-    return text, errors
-
-
-@pytest.mark.parametrize("query", [{}, {"lesson": ["4"]},
-                                   {"preset": ["al-glass-al"], "side_by_side": ["true"], "theme": ["dark"]},
-                                   {"alpha_rho": ["lots"]}],
-                         ids=["default", "lesson-4", "preset-twin-dark", "refused"])
-def test_a_page_built_without_bokehs_refusing_checks_is_the_same_page(query):
-    from bokeh.core.property.bases import validation_on
-    unchecked, errors = _served_page(False, query)
-    assert validation_on()  # Bokeh's switch as it was
-    checked, errors_checked = _served_page(True, query)
-    assert len(unchecked) > 100_000 and unchecked == checked
-    assert errors == errors_checked and bool(errors) == ("alpha_rho" in query)
-    with unvalidated():
-        Title(text=5)  # a check that can only refuse is left out: that is what it saves
-        assert isinstance(Plot(title="converted").title, Title)  # one that converts is kept
-    with pytest.raises(ValueError):
-        Title(text=5)
 
 
 def test_synced_params_listed_once_give_panels_first_properties(built_page):
