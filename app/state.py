@@ -732,4 +732,4 @@ class Explorer(param.Parameterized):
         # the document drops its callbacks itself; removing one here, while it
         # iterates them, fails with "Set changed size during iteration"
         self.close(remove_callback=False)
-        release_memory_soon()
+        release_memory_soon(busy=animating)  # not while a page plays (app.page)
