@@ -1,7 +1,7 @@
 """Pages built while the server is idle, handed to the next visitors of the default page.
 
-A page costs 0.55-0.65 s of the event loop to build on the AMD EPYC machine of
-2026-12-18 (benchmarks/page_build.py; 0.5 s on the Intel one before it), and
+A page costs 0.28-0.37 s of the event loop to build on the AMD EPYC machine of
+2026-12-18 (benchmarks/page_build.py; 0.55-0.65 s that morning), and
 Bokeh builds it inside the visitor's request: a class that opens the link in
 the same minute queues behind the builds. So each server process keeps up to
 ``SPH1D_PAGE_POOL`` documents of the default page (``pages_per_process``: 100 pages
