@@ -39,8 +39,8 @@ def test_a_grid_study_gives_the_numbers_of_simulate(client):
             res = solver.simulate(cfg)
             row = ds.sel(alpha_rho=a, layer2_rho0=r)
             # the same run in a worker process: equal to round-off of the velocity scale
-            # (|u| <= 0.5); a gauge whose peak is ~0.0025 came 3e-15 apart (seen on
-            # Python 3.12) is 1.2e-12 of the value, so an absolute tolerance as well
+            # (|u| <= 0.5); a gauge whose peak is ~0.0025 came out 3e-15 apart on Python
+            # 3.12, 1.2e-12 of the value: hence an absolute tolerance as well
             np.testing.assert_allclose(row.peak_velocity, res.gauges.max(axis=0), rtol=1e-12, atol=1e-13)
             np.testing.assert_allclose(row.final_velocity, res.gauges[-1], rtol=1e-12, atol=1e-13)
             assert float(row.impact_overshoot) == pytest.approx(impact_overshoot(res.frame_at(0.2), cfg), rel=1e-12)
