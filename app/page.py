@@ -365,6 +365,8 @@ _trim = {"pending": False, "since": 0.0, "busy": None}
 
 #: the longest a release waits for a quiet moment (a page that plays all lesson long)
 RELEASE_WAIT_S = 60.0
+#: a callback this late means the loop still has work queued (here and in app.pool)
+LATE_S = 0.05
 
 
 def release_memory_soon(delay=5.0, busy=None):
@@ -394,10 +396,10 @@ def _later(delay):
     IOLoop.current().call_later(delay, lambda: _release_when_quiet(due))
 
 
-def _release_when_quiet(due, late_s=0.05):
+def _release_when_quiet(due):
     busy = _trim["busy"]
     waited = time.monotonic() - _trim["since"]
-    late = time.monotonic() - due > late_s  # the loop still has work queued
+    late = time.monotonic() - due > LATE_S
     if waited < RELEASE_WAIT_S and (late or (busy is not None and busy())):
         _later(0.5)
         return

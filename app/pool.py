@@ -57,7 +57,7 @@ import os
 import time
 import weakref
 
-from app import snapshot
+from app import page, snapshot
 
 # under Bokeh's server logger, so that the lines go where `panel serve --log-level`
 # sends the server's own (the log the load tests read the pool's state from)
@@ -67,7 +67,7 @@ APP_URL = "/explorer"
 QUERY_KEY = "_sph1d_take_query"  # a pooled document's function that applies a visitor's URL query
 POOLED_ID = "sph1d-pooled-page"  # the session id a pooled document is built with
 IDLE_S = 3.0
-LATE_S = 0.05  # a fill callback this late means the loop still has work queued
+LATE_S = page.LATE_S  # a fill callback this late means the loop still has work queued
 GAP_S = 0.3  # between two builds: the loop runs everything else at full speed meanwhile
 
 

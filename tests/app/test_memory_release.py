@@ -21,6 +21,13 @@ def releases(monkeypatch):
     return ran
 
 
+def _run(loop, seconds):
+    """Run ``loop`` for ``seconds``, then close it."""
+    loop.call_later(seconds, loop.stop)
+    loop.start()
+    loop.close()
+
+
 def test_a_release_waits_while_a_page_plays_and_runs_once_it_stops(releases):
     loop = IOLoop()
     playing = [True]
@@ -32,9 +39,7 @@ def test_a_release_waits_while_a_page_plays_and_runs_once_it_stops(releases):
         loop.call_later(1.5, lambda: playing.__setitem__(0, False))
 
     loop.add_callback(close_pages)
-    loop.call_later(0.2 + 3.0, loop.stop)
-    loop.start()
-    loop.close()
+    _run(loop, 0.2 + 3.0)
     assert len(releases) == 1  # one collection for both pages
     waited = releases[0] - start
     assert 1.5 <= waited <= 1.5 + 0.5 + 0.3  # the next check after the playback stopped (every 0.5 s)
@@ -46,9 +51,7 @@ def test_a_release_runs_after_release_wait_s_even_if_pages_never_stop(releases, 
     loop = IOLoop()
     start = time.monotonic()
     loop.add_callback(lambda: page.release_memory_soon(delay=0.2, busy=lambda: True))
-    loop.call_later(2.5, loop.stop)
-    loop.start()
-    loop.close()
+    _run(loop, 2.5)
     assert len(releases) == 1
     assert 1.0 <= releases[0] - start <= 1.0 + 0.5 + 0.3
 
@@ -57,9 +60,7 @@ def test_a_release_on_a_quiet_server_runs_after_its_delay(releases):
     loop = IOLoop()
     start = time.monotonic()
     loop.add_callback(lambda: page.release_memory_soon(delay=0.3, busy=lambda: False))
-    loop.call_later(1.5, loop.stop)
-    loop.start()
-    loop.close()
+    _run(loop, 1.5)
     assert len(releases) == 1
     assert 0.3 <= releases[0] - start <= 0.3 + 0.3
 
@@ -78,9 +79,7 @@ def test_panels_own_collection_after_a_destroyed_document_asks_for_ours(releases
     loop.add_callback(document._garbage_collect)  # as Panel's scheduled task calls it
     pending = []
     loop.call_later(0.2, lambda: pending.append(page._trim["pending"]))
-    loop.call_later(5.0 + 0.8, loop.stop)
-    loop.start()
-    loop.close()
+    _run(loop, 5.0 + 0.8)
     assert full == []  # Panel's own gc.collect() did not run (ours is stubbed by the fixture)
     assert pending == [True]  # ours was asked for at once
     assert len(releases) == 1 and 5.0 <= releases[0] - start <= 5.0 + 0.5
