@@ -49,11 +49,9 @@ def _static_dirs():
 
 
 #: the static files a new browser downloads that are worth compressing (~3.8 MB of the
-#: page's JavaScript and CSS), by URL prefix, as globs in that prefix's folder (Panel 1.9
-#: loads fast-components.js, 1.10 fast-components.min.js; a test checks every big file
-#: of the page against this list)
-GZIP_GLOBS = {"/static/extensions/panel/": ("panel.min.js", "bundled/@microsoft/fast-components@*/dist/fast-components*.js",
-                                            "bundled/font-awesome/css/all.min.css",
+#: page's JavaScript and CSS), by URL prefix, as globs in that prefix's folder (a test
+#: checks every big file of the page against this list)
+GZIP_GLOBS = {"/static/extensions/panel/": ("panel.min.js", "bundled/font-awesome/css/all.min.css",
                                             "bundled/reactiveesm/es-module-shims@*/dist/es-module-shims.min.js"),
               "/static/": ("js/bokeh.min.js", "js/bokeh-widgets.min.js", "js/bokeh-tables.min.js",
                            "js/bokeh-gl.min.js")}

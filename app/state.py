@@ -49,7 +49,7 @@ _OPEN = weakref.WeakSet()  # the Explorers of this process whose page is shown i
 REFERENCE_CELLS = 1500  # per unit length: ~4x finer than the SPH's L1 error at n = 400, ~0.2 s a case
 #: playback speeds of the slow / normal / fast buttons (time units per second)
 SPEEDS = {"slow": 0.05, "normal": 0.25, "fast": 1.0}
-#: URL keys that belong to the page, not to the Explorer (FastListTemplate's theme switch)
+#: URL keys that belong to the page, not to the Explorer (Panel's ``theme``: the header's light/dark switch)
 PAGE_KEYS = ("theme",)
 REAL_CASES = ["al-glass-al", "al-carbon-al", "st-glass-st", "st-carbon-st"]
 CURRENT = "current settings"

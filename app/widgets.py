@@ -1,4 +1,4 @@
-"""The explorer's page: a FastListTemplate (header, sidebar of controls, responsive
+"""The explorer's page: a VanillaTemplate (header, sidebar of controls, responsive
 main area) built from an Explorer's parameters and figures (app.state never
 imports this module, nor this one app.state).
 
@@ -19,7 +19,6 @@ from bokeh.embed import bundle as _bundle
 from panel.io import resources as _resources
 from panel.io import server as _server
 from panel.template import base as _template_base
-from panel.theme.fast import Fast
 
 from solver import DESCRIPTIONS
 from solver.materials import MATERIALS
@@ -220,9 +219,11 @@ def playback(explorer, template):
 
 
 #: the page asks nothing of another host: a classroom may be offline, and a visitor's
-#: address is nobody else's business. The Fast design links Google's Open Sans on
+#: address is nobody else's business. The Vanilla template links Google's Lato on
 #: every page (Panel 1.9 and 1.10); the system's own sans-serif font is used instead.
-Fast._resources = {k: v for k, v in Fast._resources.items() if k != "font"}
+pn.template.VanillaTemplate._resources = {
+    **pn.template.VanillaTemplate._resources,
+    "css": {k: v for k, v in pn.template.VanillaTemplate._resources.get("css", {}).items() if k != "lato"}}
 #: Panel decides per model whether its stylesheets come from the CDN (use_cdn: Bokeh's
 #: "resources" setting, which Panel's own rendering switches for a moment): in some
 #: sessions (2 of 5 runs of the layout tests) components linked loading.css from the
@@ -252,20 +253,25 @@ _server.bundle_resources = _lean_bundle
 
 SYSTEM_FONT = "system-ui, -apple-system, 'Segoe UI', Roboto, 'Helvetica Neue', Arial, sans-serif"
 
+#: the system's font for the page and the plots (the template's is Lato, from Google);
+#: the header's items (the light/dark switch) at its right end;
 #: below 760 px (phones) one column, the main area first (the playback bar and
 #: the plots on the first screen; the sidebar's ~1,140 px of controls came first
 #: and the plots only after them), and the page scrolls as one (the template
 #: gives the sidebar and the main area a scroll region each, one screen high: on
 #: a phone the sidebar's controls were cut off below the first screen)
-PHONE_CSS = """
-@media (max-width: 760px) {
-  body { overflow-y: auto; }
-  #content { flex-direction: column; height: auto; }
-  #sidebar { min-width: 100%; max-width: 100%; box-sizing: border-box; height: auto; overflow-y: visible; }
-  #main { width: 100%; min-width: 0; box-sizing: border-box; height: auto; overflow-y: visible; order: -1; }
-  #header .title { font-size: 17px; white-space: nowrap; overflow: hidden; text-overflow: ellipsis;
-                   min-width: 0; flex: 1 1 auto; }
-}
+PHONE_CSS = f"""
+:root {{ --bokeh-base-font: {SYSTEM_FONT}; }}
+body, #header .title {{ font-family: {SYSTEM_FONT}; }}
+#header-items {{ margin-left: auto; width: auto; flex: 0 0 auto; padding-left: 10px; }}
+@media (max-width: 760px) {{
+  body, #container {{ height: auto; overflow-y: auto; }}
+  #content {{ flex-direction: column; height: auto; overflow: visible; }}
+  #sidebar {{ min-width: 100%; max-width: 100%; box-sizing: border-box; height: auto; overflow-y: visible; }}
+  #main {{ width: 100%; min-width: 0; box-sizing: border-box; height: auto; overflow-y: visible; order: -1; }}
+  #header .title {{ font-size: 17px; white-space: nowrap; overflow: hidden; text-overflow: ellipsis;
+                   min-width: 0; flex: 1 1 auto; }}
+}}
 """
 
 
@@ -279,15 +285,35 @@ PHONE_CSS = """
 WRAP_CSS = ":host .bk-input-group { flex-wrap: wrap; }"
 
 
+#: the light/dark switch: the same page (every setting is in its address) loaded again
+#: with Panel's ``theme`` key flipped; a dark page dims a projector's room
+THEME_JS = """
+const url = new URL(window.location.href);
+url.searchParams.set('theme', url.searchParams.get('theme') === 'dark' ? 'default' : 'dark');
+window.location.href = url.toString();
+"""
+
+
+def theme_switch():
+    """The header's light/dark button: it names the theme it switches to."""
+    dark = pn.config.theme == "dark"
+    switch = pn.widgets.Button(name="☀ light" if dark else "☾ dark", width=80, button_type="light",
+                               description="the page in light colours" if dark else
+                               "the page in dark colours (projectors)", css_classes=["sph1d-theme"],
+                               margin=(0, 10))
+    switch.js_on_click(code=THEME_JS)
+    return switch
+
+
 def build_page(explorer):
     """The page of one session's Explorer."""
     live = explorer.live
     figs = live.figures
-    template = pn.template.FastListTemplate(
-        title="sph1d · shock waves in layered materials", sidebar_width=SIDEBAR_WIDTH, theme_toggle=True,
-        header_background="#1f3a5f", accent_base_color="#1f77b4", main_layout=None,
-        modal=[pn.pane.Markdown(HELP)], raw_css=[PHONE_CSS], font=SYSTEM_FONT, font_url="",
+    template = pn.template.VanillaTemplate(
+        title="sph1d · shock waves in layered materials", sidebar_width=SIDEBAR_WIDTH,
+        header_background="#1f3a5f", modal=[pn.pane.Markdown(HELP)], raw_css=[PHONE_CSS],
         busy_indicator=None)  # Panel's is process-wide (see NO_BUSY)
+    template.header.append(theme_switch())
     grid = pn.FlexBox(*(cell(figs[q]) for q in ("rho", "p", "u")), cell(live.gauge_figure), flex_wrap="wrap",
                       sizing_mode="stretch_width", css_classes=["sph1d-profiles"])
     extra = pn.FlexBox(cell(live.pu_figure), live.twin_pane, flex_wrap="wrap", sizing_mode="stretch_width")

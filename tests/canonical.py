@@ -19,6 +19,8 @@ def canonical(content, buffers=()):
     text = re.sub(r'"p\d+"', lambda m: ids.setdefault(m.group(0), f'"@{len(ids)}"'), text)
     text = re.sub(r'"([A-Za-z]+)\d{5}"', r'"\1#"', text)
     text = re.sub(r"([a-z_]+)-\d{9,}", r"\1-N", text)
+    # a JS callback's tag: Panel's js_on_click names its link by the id() of a Python object
+    text = re.sub(r'\[\[\d{9,}, \[null, "event:', '[[N, [null, "event:', text)
     return text, [bytes(b) for b in buffers]
 
 

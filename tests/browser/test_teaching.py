@@ -119,3 +119,38 @@ def test_a_lesson_step_opens_from_its_url_and_next_moves_on(page, server):
     wait_for(page, lambda: page.locator(".sph1d-lesson-main", has_text="A gap closing").count() > 0)
     assert "gap=0.1" in page.url
     assert_clean(page)
+
+
+BACKGROUND = "() => getComputedStyle(document.body).backgroundColor"
+FIGURE_FILL = """() => { for (const m of Bokeh.documents[0].all_models)
+  if (m.type === 'Figure' && m.title && m.title.text === 'density ρ') return m.background_fill_color;
+  return null; }"""
+
+
+def _luminance(css):
+    r, g, b = (int(v) for v in re.findall(r"\d+", css)[:3])
+    return (0.2126 * r + 0.7152 * g + 0.0722 * b) / 255
+
+
+def test_the_dark_switch_keeps_the_settings_and_switches_back(page, server):
+    open_page(page, f"{server}/explorer?preset=test-case&alpha_rho=0.5")
+    wait_for(page, lambda: page.evaluate(SLIDER, "alpha_rho") == 0.5)
+    assert _luminance(page.evaluate(BACKGROUND)) > 0.8  # a light page
+    page.get_by_role("button", name="☾ dark").click()
+    wait_for(page, lambda: "theme=dark" in page.url)
+    page.wait_for_function("() => window.Bokeh && Bokeh.documents.length > 0 && Bokeh.documents[0].is_idle",
+                           timeout=60000)
+    # the same case and settings, in dark colours: the page and the plots
+    wait_for(page, lambda: page.evaluate(SLIDER, "alpha_rho") == 0.5)
+    assert page.evaluate(SLIDER, "case (paper presets)") == "test-case"
+    assert _luminance(page.evaluate(BACKGROUND)) < 0.25
+    fill = page.evaluate(FIGURE_FILL)
+    assert fill is not None and fill.startswith("#") and _luminance(
+        f"rgb({int(fill[1:3], 16)},{int(fill[3:5], 16)},{int(fill[5:7], 16)})") < 0.25, fill
+    page.get_by_role("button", name="☀ light").click()
+    wait_for(page, lambda: "theme=default" in page.url)
+    page.wait_for_function("() => window.Bokeh && Bokeh.documents.length > 0 && Bokeh.documents[0].is_idle",
+                           timeout=60000)
+    assert _luminance(page.evaluate(BACKGROUND)) > 0.8
+    assert page.evaluate(SLIDER, "alpha_rho") == 0.5
+    assert_clean(page)
