@@ -220,10 +220,11 @@ def playback(explorer, template):
 
 #: the page asks nothing of another host: a classroom may be offline, and a visitor's
 #: address is nobody else's business. The Vanilla template links Google's Lato on
-#: every page (Panel 1.9 and 1.10); the system's own sans-serif font is used instead.
+#: every page (Panel 1.9 among its stylesheets, 1.10 as its font); the system's own
+#: sans-serif font is used instead.
 pn.template.VanillaTemplate._resources = {
-    **pn.template.VanillaTemplate._resources,
-    "css": {k: v for k, v in pn.template.VanillaTemplate._resources.get("css", {}).items() if k != "lato"}}
+    group: {k: v for k, v in links.items() if "fonts.googleapis.com" not in v}
+    for group, links in pn.template.VanillaTemplate._resources.items()}
 #: Panel decides per model whether its stylesheets come from the CDN (use_cdn: Bokeh's
 #: "resources" setting, which Panel's own rendering switches for a moment): in some
 #: sessions (2 of 5 runs of the layout tests) components linked loading.css from the
