@@ -261,7 +261,7 @@ SYSTEM_FONT = "system-ui, -apple-system, 'Segoe UI', Roboto, 'Helvetica Neue', A
 #: and the plots only after them), and the page scrolls as one (the template
 #: gives the sidebar and the main area a scroll region each, one screen high: on
 #: a phone the sidebar's controls were cut off below the first screen)
-PHONE_CSS = f"""
+PAGE_CSS = f"""
 :root {{ --bokeh-base-font: {SYSTEM_FONT}; }}
 body, #header .title {{ font-family: {SYSTEM_FONT}; }}
 #header-items {{ margin-left: auto; width: auto; flex: 0 0 auto; padding-left: 10px; }}
@@ -312,7 +312,7 @@ def build_page(explorer):
     figs = live.figures
     template = pn.template.VanillaTemplate(
         title="sph1d · shock waves in layered materials", sidebar_width=SIDEBAR_WIDTH,
-        header_background="#1f3a5f", modal=[pn.pane.Markdown(HELP)], raw_css=[PHONE_CSS],
+        header_background="#1f3a5f", modal=[pn.pane.Markdown(HELP)], raw_css=[PAGE_CSS],
         busy_indicator=None)  # Panel's is process-wide (see NO_BUSY)
     template.header.append(theme_switch())
     grid = pn.FlexBox(*(cell(figs[q]) for q in ("rho", "p", "u")), cell(live.gauge_figure), flex_wrap="wrap",
