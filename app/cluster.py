@@ -48,7 +48,7 @@ def _static_dirs():
             ("/static/", Path(bokeh.__file__).parent / "server" / "static")]
 
 
-#: the static files a new browser downloads that are worth compressing (~3.8 MB of the
+#: the static files a new browser downloads that are worth compressing (~2.9 MB of the
 #: page's JavaScript and CSS), by URL prefix, as globs in that prefix's folder (a test
 #: checks every big file of the page against this list)
 GZIP_GLOBS = {"/static/extensions/panel/": ("panel.min.js", "bundled/font-awesome/css/all.min.css",

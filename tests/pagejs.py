@@ -34,7 +34,12 @@ def shown(page):
 
 def open_page(page, url):
     page.goto(url)
-    # idle: every view laid out and rendered (Panel holds back updates until then)
+    wait_idle(page)
+
+
+def wait_idle(page):
+    """Wait until the page's document is idle: every view laid out and rendered (Panel
+    holds back updates until then); also after the page loads itself again."""
     page.wait_for_function("() => window.Bokeh && Bokeh.documents.length > 0 && Bokeh.documents[0].is_idle",
                            timeout=60000)
 

@@ -5,7 +5,7 @@ import re
 from pathlib import Path
 
 import pytest
-from pagejs import SLIDER, assert_clean, at_end, open_page, profile, wait_for
+from pagejs import SLIDER, assert_clean, at_end, open_page, profile, wait_for, wait_idle
 
 pytestmark = pytest.mark.browser
 
@@ -138,8 +138,7 @@ def test_the_dark_switch_keeps_the_settings_and_switches_back(page, server):
     assert _luminance(page.evaluate(BACKGROUND)) > 0.8  # a light page
     page.get_by_role("button", name="☾ dark").click()
     wait_for(page, lambda: "theme=dark" in page.url)
-    page.wait_for_function("() => window.Bokeh && Bokeh.documents.length > 0 && Bokeh.documents[0].is_idle",
-                           timeout=60000)
+    wait_idle(page)
     # the same case and settings, in dark colours: the page and the plots
     wait_for(page, lambda: page.evaluate(SLIDER, "alpha_rho") == 0.5)
     assert page.evaluate(SLIDER, "case (paper presets)") == "test-case"
@@ -149,8 +148,7 @@ def test_the_dark_switch_keeps_the_settings_and_switches_back(page, server):
         f"rgb({int(fill[1:3], 16)},{int(fill[3:5], 16)},{int(fill[5:7], 16)})") < 0.25, fill
     page.get_by_role("button", name="☀ light").click()
     wait_for(page, lambda: "theme=default" in page.url)
-    page.wait_for_function("() => window.Bokeh && Bokeh.documents.length > 0 && Bokeh.documents[0].is_idle",
-                           timeout=60000)
+    wait_idle(page)
     assert _luminance(page.evaluate(BACKGROUND)) > 0.8
     assert page.evaluate(SLIDER, "alpha_rho") == 0.5
     assert_clean(page)
