@@ -692,6 +692,10 @@ class Explorer(param.Parameterized):
             self._notifications.error(text, duration=10000)
         log.info("user-facing error: %s", text)
 
+    def refuse(self, text):
+        """A value from the page not taken (app.controls): say why in one line."""
+        self._warn(text)
+
     def _warn(self, text):
         self.message = text
         if self._notifications is not None:

@@ -7,11 +7,13 @@ profiles and the gauge histories (two per row from ~900 px, so all four fit a
 1280x720 projector; one column on a phone), the p-u plane and the side-by-side
 twin, then tabs for the readouts, the x-t diagram, Compare and Study.
 
-Built cheaply, because a class opens the page in the same minute: what is not
-in view is built when first shown. The x-t diagram, Compare and Study when
-their tab is first opened, the twin when switched on (app.live), a collapsed
-card's controls when it is first opened (``lazy_card``).
+Built cheaply, because a class opens the page in the same minute: the sidebar's
+controls are one component (app.controls), and what is not in view is built
+when first shown: the x-t diagram, Compare and Study when their tab is first
+opened, the twin when switched on (app.live).
 """
+
+import html
 
 import panel as pn
 import param
@@ -24,6 +26,7 @@ from solver import DESCRIPTIONS
 from solver.materials import MATERIALS
 
 from .bodies import BODIES, BODY_TITLES
+from .controls import Controls
 from .keys import SHORTCUTS, Keys
 from .live import cell
 
@@ -57,119 +60,94 @@ def _tip(explorer, pname):
     return TIPS.get(pname) or TIPS.get(pname.split("_")[0]) or explorer.param[pname].doc
 
 
-def with_tip(widget, text):
-    """``widget`` with its one-sentence meaning on hover: its own ⓘ where the widget
-    has a ``description`` (Panel 1.9 gives none to sliders and checkboxes), else a
-    TooltipIcon beside it."""
-    if "description" in widget.param:
-        widget.description = text
-        return widget
-    return pn.Row(widget, pn.widgets.TooltipIcon(value=text, margin=(12, 2, 0, 0)), sizing_mode="stretch_width",
-                  margin=0)
-
-
-def _slider(explorer, pname, **kw):
-    """A slider applied on release (throttled), as every control of the run is."""
+def _slider(explorer, pname, label, digits=2):
+    """A slider over the parameter's bounds and step, applied on release (app.controls)."""
     p = explorer.param[pname]
-    cls = pn.widgets.IntSlider if isinstance(p, param.Integer) else pn.widgets.FloatSlider
-    return with_tip(cls.from_param(p, throttled=True, sizing_mode="stretch_width", **kw), _tip(explorer, pname))
+    return {"kind": "slider", "name": pname, "label": label, "tip": _tip(explorer, pname), "min": p.bounds[0],
+            "max": p.bounds[1], "step": p.step, "digits": digits, "integer": isinstance(p, param.Integer)}
 
 
-def lazy_card(make, title, collapsed=True, **kw):
-    """A Card whose contents (``make()``, a list) are built when it is first opened:
-    a collapsed card's widgets cost the page build and nobody has seen them."""
-    card = pn.Card(title=title, collapsed=collapsed, sizing_mode="stretch_width", **kw)
-
-    def fill(*_):
-        if not card.collapsed and not card.objects:
-            card.objects = list(make())
-
-    card.param.watch(fill, "collapsed")
-    fill()
-    return card
+def _check(explorer, pname, label):
+    return {"kind": "check", "name": pname, "label": label, "tip": _tip(explorer, pname)}
 
 
-def _body_widgets(explorer, body):
-    material = pn.widgets.Select.from_param(explorer.param[f"material_{body}"], name="material",
-                                            sizing_mode="stretch_width", description=TIPS["material"])
-    rho0 = _slider(explorer, f"rho0_{body}", name="density rho0", format="0.000")
-    ca = _slider(explorer, f"ca_{body}", name="Cauchy number Ca", format="0.000")
-
-    def lock(event=None):  # a library material fixes rho0 and Ca
-        custom = getattr(explorer, f"material_{body}") == "custom"
-        rho0[0].disabled = ca[0].disabled = not custom
-
-    explorer.param.watch(lock, f"material_{body}")
-    lock()
-    return [material, rho0, ca]
+def _select(explorer, pname, label, tip=None):
+    return {"kind": "select", "name": pname, "label": label, "tip": tip or _tip(explorer, pname),
+            "options": list(explorer.param[pname].objects)}
 
 
-def _body_card(explorer, body):
-    return lazy_card(lambda: _body_widgets(explorer, body), BODY_TITLES[body], collapsed=body != "layer2",
-                     margin=(4, 0))
+def _body_section(explorer, body):
+    return {"title": BODY_TITLES[body], "open": body == "layer2", "items": [
+        _select(explorer, f"material_{body}", "material", TIPS["material"]),
+        _slider(explorer, f"rho0_{body}", "density rho0", 3),
+        _slider(explorer, f"ca_{body}", "Cauchy number Ca", 3)]}
 
 
-def _materials_table(explorer):
-    def table(*_):
-        rows = ["| body | material | rho0 | Ca | c | Z |", "|---|---|---|---|---|---|"]
-        for b in BODIES:
-            rho0, ca = getattr(explorer, f"rho0_{b}"), getattr(explorer, f"ca_{b}")
-            key = getattr(explorer, f"material_{b}")
-            name = MATERIALS[key].label if key != "custom" else (explorer._names.get(b) or "custom")
-            c = ca ** -0.5
-            rows.append(f"| {BODY_TITLES[b].replace('Target ', '')} | {name} | {rho0:.4f} | {ca:.3f} "
-                        f"| {c:.3f} | {rho0 * c:.3f} |")
-        return "\n".join(rows)
-    deps = [explorer.param[f"{k}_{b}"] for b in BODIES for k in ("material", "rho0", "ca")]
-    return pn.pane.Markdown(pn.bind(table, *deps), sizing_mode="stretch_width",
-                            styles={"font-size": "12px"})
+def materials_table(explorer, values):
+    """The bodies' materials, rho0, Ca, sound speed c = Ca^-1/2 and impedance Z = rho0 c (HTML)."""
+    rows = []
+    for b in BODIES:
+        rho0, ca, key = values[f"rho0_{b}"], values[f"ca_{b}"], values[f"material_{b}"]
+        name = MATERIALS[key].label if key != "custom" else (explorer._names.get(b) or "custom")
+        c = ca ** -0.5
+        rows.append(f"<tr><td>{html.escape(BODY_TITLES[b].replace('Target ', ''))}</td><td>{html.escape(name)}</td>"
+                    f"<td>{rho0:.4f}</td><td>{ca:.3f}</td><td>{c:.3f}</td><td>{rho0 * c:.3f}</td></tr>")
+    return ("<table><tr><th>body</th><th>material</th><th>rho0</th><th>Ca</th><th>c</th><th>Z</th></tr>"
+            + "".join(rows) + "</table>")
 
 
-def _check(explorer, pname, name):
-    return with_tip(pn.widgets.Checkbox.from_param(explorer.param[pname], name=name, sizing_mode="stretch_width"),
-                    _tip(explorer, pname))
+def _derive(explorer):
+    """(disabled, texts) of the controls' values: a library material fixes rho0 and Ca;
+    the case's description and the materials table follow the values."""
+    def derive(values):
+        off = [f"{k}_{b}" for b in BODIES if values[f"material_{b}"] != "custom" for k in ("rho0", "ca")]
+        return off, {"describe": html.escape(DESCRIPTIONS[values["preset"]]),
+                     "materials": materials_table(explorer, values)}
+    return derive
 
 
-def lesson_card(explorer):
-    """The Lesson panel: a teacher clicks "next"; each step sets the controls and the URL."""
-    back = pn.widgets.Button(name="◀ back", width=80, description="the previous lesson step")
-    forward = pn.widgets.Button(name="next ▶", button_type="primary", width=90,
-                                description="the next lesson step: sets the controls and the URL")
-    back.on_click(explorer.previous_lesson)
-    forward.on_click(explorer.next_lesson)
-    hint = pn.pane.Markdown("Four steps through the physics, each with a caption above the plots "
-                            "and its own URL: click *next*.", styles={"font-size": "12px"})
-    return pn.Card(pn.Row(back, forward), hint, title="Lesson", sizing_mode="stretch_width", margin=(4, 0))
-
-
-def controls(explorer):
-    preset = pn.widgets.Select.from_param(explorer.param.preset, name="case (paper presets)",
-                                          sizing_mode="stretch_width", description=TIPS["preset"])
-    describe = pn.pane.Markdown(pn.bind(lambda p: DESCRIPTIONS[p], explorer.param.preset),
-                                styles={"font-size": "12px"}, margin=(0, 10))
-    method = pn.Column(
+def control_spec(explorer):
+    """The sidebar's sections of controls, top to bottom (app.controls.Controls.spec)."""
+    lesson = {"title": "Lesson", "open": True, "items": [
+        {"kind": "buttons", "buttons": [
+            {"name": "previous", "label": "◀ back", "tip": "the previous lesson step"},
+            {"name": "next", "label": "next ▶", "primary": True,
+             "tip": "the next lesson step: sets the controls and the URL"}]},
+        {"kind": "note", "html": "Four steps through the physics, each with a caption above the plots and its "
+                                 "own URL: click <em>next</em>."}]}
+    method = {"title": None, "items": [
+        _select(explorer, "preset", "case (paper presets)", TIPS["preset"]),
+        {"kind": "text", "name": "describe"},
         _check(explorer, "density_term", "new density term (eq. 22)"),
         _check(explorer, "show_reference", "show the Godunov reference (exact Riemann faces)"),
         _check(explorer, "side_by_side", "side by side: the other setting of the new term"),
-        _slider(explorer, "alpha_rho", name="alpha_rho", format="0.00"),
-        _slider(explorer, "gap", name="gap", format="0.00"),
-        sizing_mode="stretch_width")
-    physical = lazy_card(lambda: [
-        _slider(explorer, "impact_speed", name="impact speed (km/s)"),
-        _slider(explorer, "reference_density", name="projectile density (kg/m3)"),
-        _slider(explorer, "spall_strength", name="spall strength (GPa)", format="0.0"),
-        _materials_table(explorer)], "Materials in physical units")
-    advanced = lazy_card(lambda: [
-        _slider(explorer, "n_per_length", name="particles per unit length"),
-        _slider(explorer, "t_end", name="end time", format="0.00"),
-        _slider(explorer, "eta", name="smoothing eta = h/dx", format="0.00"),
-        pn.widgets.Select.from_param(explorer.param.kernel, sizing_mode="stretch_width",
-                                     description=_tip(explorer, "kernel")),
-        pn.widgets.RadioButtonGroup.from_param(explorer.param.time_step, sizing_mode="stretch_width",
-                                               description=TIPS["time_step"]),
-        pn.widgets.FloatInput.from_param(explorer.param.dt, name="dt (fixed)", step=1e-5,
-                                         format="0.000000", sizing_mode="stretch_width", description=TIPS["dt"]),
-        _slider(explorer, "omega", name="CFL omega", format="0.00")], "Advanced")
+        _slider(explorer, "alpha_rho", "alpha_rho"),
+        _slider(explorer, "gap", "gap")]}
+    physical = {"title": "Materials in physical units", "items": [
+        _slider(explorer, "impact_speed", "impact speed (km/s)", 1),
+        _slider(explorer, "reference_density", "projectile density (kg/m3)", 0),
+        _slider(explorer, "spall_strength", "spall strength (GPa)", 1),
+        {"kind": "text", "name": "materials"}]}
+    dt = explorer.param.dt
+    advanced = {"title": "Advanced", "items": [
+        _slider(explorer, "n_per_length", "particles per unit length"),
+        _slider(explorer, "t_end", "end time"),
+        _slider(explorer, "eta", "smoothing eta = h/dx"),
+        _select(explorer, "kernel", "kernel"),
+        {"kind": "radio", "name": "time_step", "label": "time step", "tip": TIPS["time_step"],
+         "options": list(explorer.param.time_step.objects)},
+        {"kind": "number", "name": "dt", "label": "dt (fixed)", "tip": TIPS["dt"], "min": dt.bounds[0],
+         "max": dt.bounds[1], "step": 1e-5},
+        _slider(explorer, "omega", "CFL omega")]}
+    return [lesson, method, *[_body_section(explorer, b) for b in BODIES], physical, advanced]
+
+
+def controls(explorer):
+    """The sidebar: the controls (one component, app.controls) and the exports."""
+    form = Controls(explorer, control_spec(explorer), derive=_derive(explorer), refuse=explorer.refuse,
+                    clicks={"previous": explorer.previous_lesson, "next": explorer.next_lesson},
+                    dark=pn.config.theme == "dark", sizing_mode="stretch_width", margin=(4, 0),
+                    css_classes=["sph1d-form-pane"])
     gauges = pn.widgets.FileDownload(callback=explorer.gauges_csv, filename="gauges.csv",
                                      label="gauge histories (CSV)", button_type="light",
                                      sizing_mode="stretch_width")
@@ -177,9 +155,7 @@ def controls(explorer):
                                        label="profiles at the playhead (CSV)", button_type="light",
                                        sizing_mode="stretch_width")
     return pn.Column(
-        lesson_card(explorer), preset, describe, method,
-        *[_body_card(explorer, b) for b in BODIES], physical, advanced,
-        pn.pane.Markdown("**Export** (PNG: toolbar of each plot)", margin=(8, 10, 0, 10)),
+        form, pn.pane.Markdown("**Export** (PNG: toolbar of each plot)", margin=(8, 10, 0, 10)),
         gauges, profiles, sizing_mode="stretch_width", css_classes=["sph1d-controls"])
 
 

@@ -5,11 +5,9 @@ import time
 CDS = """(cols) => { for (const m of Bokeh.documents[0].all_models) {
   if (m.type === 'ColumnDataSource' && cols.every(c => c in m.data)) {
     return Object.fromEntries(cols.map(c => [c, Array.from(m.data[c])])); } } return null; }"""
-SLIDER = """(title) => { for (const m of Bokeh.documents[0].all_models) {
-  if (m.title === title && 'value' in m) return m.value; } return null; }"""
-
-SLIDERS = """(title) => Array.from(Bokeh.documents[0].all_models).filter((m) => m.title === title && 'value' in m)
-  .map((m) => m.value)"""
+CONTROL = """(name) => { for (const m of Bokeh.documents[0].all_models) {
+  const d = m.data; if (d && d.spec !== undefined && d.values && name in d.values) return d.values[name]; }
+  return null; }"""  # a sidebar control's value, as the page's form (app.controls) holds it
 
 
 def wait_for(page, predicate, timeout=30.0, step=0.1):
@@ -52,9 +50,18 @@ def at_end(page, t_text):
     return page.locator(".sph1d-time", has_text=t_text).count() > 0
 
 
-SET_SLIDER = """([title, v]) => { for (const m of Bokeh.documents[0].all_models) {
-  if (m.title === title && 'value_throttled' in m) { m.value = v; m.value_throttled = v; return true; } }
-  return false; }"""
+def control_input(page, name):
+    """The sidebar form's input of parameter ``name`` (inside the form's shadow root)."""
+    return page.locator(f'.sph1d-form input[data-name="{name}"], .sph1d-form select[data-name="{name}"]').first
+
+
+def set_control(page, name, value):
+    """Set a sidebar control as a user's release of it does (its change event); False if absent."""
+    box = control_input(page, name)
+    if box.count() == 0:
+        return False
+    box.evaluate("(el, v) => { el.value = v; el.dispatchEvent(new Event('change')) }", value)
+    return True
 
 
 def status(page):

@@ -40,7 +40,7 @@ def test_the_page_serialises_the_same_with_the_cache(cached, monkeypatch, built_
                         descriptors.PropertyDescriptor.has_unstable_default.original)
     plain, again = _page_json(built_page), _page_json(built_page)
     assert plain == again  # the canonical form is a fair comparison
-    assert len(with_cache) > 100_000 and with_cache == plain
+    assert len(with_cache) > 80_000 and with_cache == plain  # a whole page (~98 KB), not an empty one
 
 
 def test_a_theme_still_overrides_and_a_mutable_default_is_new_per_model(cached):
@@ -121,7 +121,7 @@ def test_the_page_serialises_the_same_reading_only_its_set_properties(set_only, 
         monkeypatch.setattr(HasProps, "query_properties_with_values", set_only.original)
         plain = _json_of(doc)
         assert order == [list(m.properties_with_values(include_defaults=False)) for m in doc.models]
-    assert len(fast[0]) > 100_000 and len(fast[1]) >= 5
+    assert len(fast[0]) > 80_000 and len(fast[1]) >= 5  # a whole page (~98 KB)
     assert fast == plain
 
 

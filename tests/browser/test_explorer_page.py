@@ -5,7 +5,7 @@ import re
 from pathlib import Path
 
 import pytest
-from pagejs import CDS, SLIDER, SLIDERS, assert_clean, at_end, open_page, profile, wait_for
+from pagejs import CDS, CONTROL, assert_clean, at_end, control_input, open_page, profile, wait_for
 
 pytestmark = pytest.mark.browser
 
@@ -33,12 +33,13 @@ def test_alpha_rho_slider_changes_the_plotted_data(page, server):
     open_page(page, f"{server}/explorer?preset=test-case")
     wait_for(page, lambda: at_end(page, "t = 0.2000"))
     before = profile(page)
-    handle = page.locator(".bk-input-group", has_text="alpha_rho").locator(".noUi-handle").first
-    handle.click()
+    # a user's keys on the focused slider: five steps of 0.01, each applied as it lands
+    handle = control_input(page, "alpha_rho")
+    handle.focus()
     for _ in range(5):
         handle.press("ArrowRight")
     wait_for(page, lambda: "alpha_rho=0.35" in page.url)
-    assert page.evaluate(SLIDER, "alpha_rho") == pytest.approx(0.35)
+    assert page.evaluate(CONTROL, "alpha_rho") == pytest.approx(0.35)
     wait_for(page, lambda: at_end(page, "t = 0.2000") and profile(page)["p"] != before["p"])
     after = profile(page)
     diff = max(abs(a - b) for a, b in zip(after["p"], before["p"]))
@@ -48,8 +49,8 @@ def test_alpha_rho_slider_changes_the_plotted_data(page, server):
 
 def test_shared_url_restores_the_same_settings(page, server):
     open_page(page, f"{server}/explorer?preset=st-glass-st&alpha_rho=0.55&gap=0.05&n_per_length=600")
-    wait_for(page, lambda: page.evaluate(SLIDER, "alpha_rho") == pytest.approx(0.55))
-    assert page.evaluate(SLIDER, "gap") == pytest.approx(0.05)
+    wait_for(page, lambda: page.evaluate(CONTROL, "alpha_rho") == pytest.approx(0.55))
+    assert page.evaluate(CONTROL, "gap") == pytest.approx(0.05)
     # the server ran that configuration: 0.5*600 + 3*0.2*600 = 660 particles
     d = wait_for(page, lambda: (lambda p: p if p and len(p["x"]) == 660 else None)(profile(page)))
     assert set(d["material"]) == {"steel", "glass_epoxy"}
@@ -59,8 +60,8 @@ def test_shared_url_restores_the_same_settings(page, server):
 def test_bad_url_values_are_refused_with_a_message(page, server):
     open_page(page, f"{server}/explorer?alpha_rho=banana&gap=-3&preset=test-case")
     wait_for(page, lambda: page.locator("text=refused").count() > 0, timeout=20)
-    assert page.evaluate(SLIDER, "alpha_rho") == pytest.approx(0.3)
-    assert page.evaluate(SLIDER, "gap") == pytest.approx(0.0)
+    assert page.evaluate(CONTROL, "alpha_rho") == pytest.approx(0.3)
+    assert page.evaluate(CONTROL, "gap") == pytest.approx(0.0)
 
 
 MAP_POINT = """(xy) => { for (const root of Object.values(Bokeh.index)) {
@@ -83,14 +84,16 @@ def test_study_tab_fills_the_map_and_a_click_loads_the_cell(page, server):
     x, y = page.evaluate(MAP_POINT, [0.68, 5.2])  # cell rho0 = 0.68, Ca = 5.2 of the 6 x 6 grid
     page.mouse.click(x, y)
     wait_for(page, lambda: "rho0_layer2=0.68" in page.url and "ca_layer2=5.2" in page.url)
-    # the four bodies' sliders: only the middle layer's moved (the sliders' update may
-    # arrive a little after the URL's). A collapsed card's controls
-    # are built when it is first opened (app.widgets.lazy_card): open them
+    # the four bodies' sliders: only the middle layer's moved, in the form's values and
+    # on its sliders once their sections are opened (the update may arrive a little
+    # after the URL's)
+    bodies = ("projectile", "layer1", "layer2", "layer3")
     for title in ("Projectile", "Target layer 1", "Target layer 3"):
-        page.locator(".card-header", has_text=title).first.click()
-    # (their models join the page's list last, so the values are compared as a set;
-    # the URL says which layer has 0.68 and 5.2)
-    wait_for(page, lambda: sorted(page.evaluate(SLIDERS, "density rho0")) == pytest.approx([0.68, 1.0, 1.0, 1.0]),
+        page.locator(".sph1d-form summary", has_text=title).first.click()
+    wait_for(page, lambda: [page.evaluate(CONTROL, f"rho0_{b}") for b in bodies] == pytest.approx([1.0, 1.0, 0.68, 1.0]),
              timeout=10)
-    assert sorted(page.evaluate(SLIDERS, "Cauchy number Ca")) == pytest.approx([3.7, 3.7, 3.7, 5.2])
+    assert [page.evaluate(CONTROL, f"ca_{b}") for b in bodies] == pytest.approx([3.7, 3.7, 5.2, 3.7])
+    shown = [float(control_input(page, f"{k}_{b}").input_value()) for k in ("rho0", "ca") for b in bodies]
+    assert shown == pytest.approx([1.0, 1.0, 0.68, 1.0, 3.7, 3.7, 5.2, 3.7])
+    assert all(control_input(page, f"rho0_{b}").is_visible() for b in bodies)
     assert_clean(page)

@@ -5,7 +5,7 @@ import re
 from pathlib import Path
 
 import pytest
-from pagejs import SLIDER, assert_clean, at_end, open_page, profile, wait_for, wait_idle
+from pagejs import CONTROL, assert_clean, at_end, open_page, profile, wait_for, wait_idle
 
 pytestmark = pytest.mark.browser
 
@@ -107,7 +107,7 @@ def test_a_lesson_step_opens_from_its_url_and_next_moves_on(page, server):
     wait_for(page, lambda: page.locator(".sph1d-lesson-main", has_text="A soft middle layer").count() > 0)
     # the step's settings: its preset, and a run to its end time 0.45 (the end time's
     # slider is in the collapsed Advanced card, built when that is opened)
-    wait_for(page, lambda: page.evaluate(SLIDER, "case (paper presets)") == "al-glass-al")
+    wait_for(page, lambda: page.evaluate(CONTROL, "preset") == "al-glass-al")
     wait_for(page, lambda: at_end(page, "t = 0.4500"), timeout=60)
     assert set(profile(page)["material"]) == {"aluminium", "glass_epoxy"}
     page.get_by_role("button", name="next ▶").click()
@@ -134,14 +134,14 @@ def _luminance(css):
 
 def test_the_dark_switch_keeps_the_settings_and_switches_back(page, server):
     open_page(page, f"{server}/explorer?preset=test-case&alpha_rho=0.5")
-    wait_for(page, lambda: page.evaluate(SLIDER, "alpha_rho") == 0.5)
+    wait_for(page, lambda: page.evaluate(CONTROL, "alpha_rho") == 0.5)
     assert _luminance(page.evaluate(BACKGROUND)) > 0.8  # a light page
     page.get_by_role("button", name="☾ dark").click()
     wait_for(page, lambda: "theme=dark" in page.url)
     wait_idle(page)
     # the same case and settings, in dark colours: the page and the plots
-    wait_for(page, lambda: page.evaluate(SLIDER, "alpha_rho") == 0.5)
-    assert page.evaluate(SLIDER, "case (paper presets)") == "test-case"
+    wait_for(page, lambda: page.evaluate(CONTROL, "alpha_rho") == 0.5)
+    assert page.evaluate(CONTROL, "preset") == "test-case"
     assert _luminance(page.evaluate(BACKGROUND)) < 0.25
     fill = page.evaluate(FIGURE_FILL)
     assert fill is not None and fill.startswith("#") and _luminance(
@@ -150,5 +150,5 @@ def test_the_dark_switch_keeps_the_settings_and_switches_back(page, server):
     wait_for(page, lambda: "theme=default" in page.url)
     wait_idle(page)
     assert _luminance(page.evaluate(BACKGROUND)) > 0.8
-    assert page.evaluate(SLIDER, "alpha_rho") == 0.5
+    assert page.evaluate(CONTROL, "alpha_rho") == 0.5
     assert_clean(page)

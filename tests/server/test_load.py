@@ -6,7 +6,7 @@ import time
 
 import numpy as np
 import pytest
-from pagejs import SET_SLIDER, SLIDER, assert_clean, at_end, open_page, profile, status, wait_for
+from pagejs import CONTROL, assert_clean, at_end, open_page, profile, set_control, status, wait_for
 
 import solver
 from app.devserver import SESSION_LIFETIME_MS
@@ -45,7 +45,7 @@ def test_ten_concurrent_sessions_each_see_only_their_own_runs(context, guarded, 
     for r in range(6):  # six slider moves per session, all sessions running at once
         for k, page in enumerate(pages):
             alphas[k] = round(0.1 + 0.05 * k + 0.01 * r, 2)
-            wait_for(page, lambda: page.evaluate(SET_SLIDER, ["alpha_rho", alphas[k]]))
+            wait_for(page, lambda: set_control(page, "alpha_rho", alphas[k]))
         page.wait_for_timeout(1500)
     for k, page in enumerate(pages):
         wait_for(page, lambda: f"alpha_rho={alphas[k]}" in page.url, timeout=60)
@@ -57,7 +57,7 @@ def test_ten_concurrent_sessions_each_see_only_their_own_runs(context, guarded, 
         final = solver.simulate(cfg, keep_frames=False).final
         shown = profile(page)
         assert len(shown["x"]) == cfg.n_particles  # this session's particles, no one else's
-        assert page.evaluate(SLIDER, "alpha_rho") == pytest.approx(alphas[k])
+        assert page.evaluate(CONTROL, "alpha_rho") == pytest.approx(alphas[k])
         np.testing.assert_allclose(shown["p"], final.p, rtol=1e-9, atol=1e-12)  # its own run, to the end
         assert_clean(page)
     where = f"server on CPU {served.proc.cpus}" if served.proc.cpus else "server and browsers sharing the CPUs"
@@ -90,7 +90,7 @@ def test_200_runs_in_one_session_keep_memory_flat(context, guarded, served):
 
     def one_run(alpha):
         last = _run_id(page)
-        assert page.evaluate(SET_SLIDER, ["alpha_rho", alpha])
+        assert set_control(page, "alpha_rho", alpha)
         wait_for(page, lambda: (_run_id(page) or 0) > last, timeout=30, step=0.02)
 
     for k in range(10):  # warm: caches, pools and the first frames exist

@@ -13,7 +13,7 @@ import time
 
 import numpy as np
 import pytest
-from pagejs import SET_SLIDER, assert_clean, at_end, open_page, profile, status, wait_for
+from pagejs import assert_clean, at_end, open_page, profile, set_control, status, wait_for
 
 import solver
 from app import visitors
@@ -126,7 +126,7 @@ def test_a_teachers_link_gets_a_pooled_page_with_its_settings(pooled, lesson):
     assert len(sheets) > 10 and [u for u in sheets if "://" in u] == []
     want, have = _as_seen(built.document, "&theme=default"), _as_seen(got.document)
     assert len(want[1]) > 5 and have[1] == want[1]  # every array: the run's first frame, its gauges
-    assert len(want[0]) > 100_000
+    assert len(want[0]) > 80_000  # a whole page (~98 KB)
     assert have[0] == want[0], _first_difference(want[0], have[0])
     from app.lessons import LESSONS
     assert LESSONS[lesson - 1]["title"].split("'")[0] in have[0]  # the step's caption is on the page
@@ -160,7 +160,7 @@ def test_a_pooled_page_plays_its_run_to_the_end_in_chromium(pooled, page):
     np.testing.assert_allclose(shown["p"], final.p, rtol=1e-9, atol=1e-12)
     # its controls reach its own session: a new alpha_rho is a new run, played to the end
     before = status(page)
-    assert page.evaluate(SET_SLIDER, ["alpha_rho", 0.5])
+    assert set_control(page, "alpha_rho", 0.5)
     wait_for(page, lambda: status(page) != before and "done" in status(page)
              and at_end(page, "t = 0.7500"), timeout=120)
     final = solver.simulate(dataclasses.replace(cfg, alpha_rho=0.5), keep_frames=False).final

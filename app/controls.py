@@ -1,0 +1,256 @@
+"""The sidebar's controls drawn by one component: a form of the browser's own inputs.
+
+Why one component: a class opens the page in the same minute, and each Panel
+widget costs its page build: the sidebar's 74 Bokeh models (sliders, their ⓘ
+icons and rows, checkboxes, selects, cards) took ~108 ms of a ~335 ms build on
+this machine (benchmarks/page_build.py). Here they are one model whose
+``spec`` lists the controls; collapsed sections are the browser's <details>,
+built with the page at no server cost.
+
+The browser's range, checkbox, select, radio and number inputs stand in for
+Panel's widgets. A slider is applied on release (its ``change`` event), as the
+throttled sliders were; its label follows while it is dragged.
+
+Both ways:
+- server -> browser: ``values`` (name -> value of the target's parameters),
+  ``disabled`` (names) and ``texts`` (name -> HTML of a text block), kept from
+  the target's parameters by one watcher;
+- browser -> server: a message per change, ``{"name", "value"}``, or
+  ``{"click"}`` for a button. A value is checked as a URL value is
+  (app.query.convert: the parameter's type and bounds); a refused one is said
+  in one line (``refuse``) and the input shows the current value again.
+  Messages, not a shared dict: a change made on the server meanwhile (a preset
+  sets a dozen values) is never overwritten by a stale copy from the browser.
+  Each message is numbered per control, and the server says the last number it
+  took (``acked``, set after the value): an input shows the server's value only
+  once its own messages are all taken, so the echo of an earlier step does not
+  pull back a slider moved again meanwhile (five quick arrow presses, a drag).
+"""
+
+import param
+from panel.custom import JSComponent
+
+from .query import convert
+
+
+class Controls(JSComponent):
+    spec = param.List(default=[], doc="sections of controls: {title, open, items: [{kind, name, label, ...}]}")
+    values = param.Dict(default={}, doc="name -> the target's value")
+    disabled = param.List(default=[], doc="names of the controls switched off")
+    texts = param.Dict(default={}, doc="name -> HTML of a text block")
+    dark = param.Boolean(default=False, doc="the page's dark theme (the inputs' colours)")
+    acked = param.Dict(default={}, doc="name -> the number of the page's last message taken for it")
+
+    def __init__(self, target, spec, clicks=None, derive=None, refuse=None, **params):
+        """``target``: the Parameterized whose parameters the inputs set; ``clicks``:
+        button name -> callable; ``derive(values) -> (disabled, texts)``; ``refuse(text)``
+        says why a value from the browser was not taken."""
+        names = [c["name"] for s in spec for c in s["items"] if c["kind"] not in ("buttons", "text", "note")]
+        self._target, self._names = target, frozenset(names)
+        self._clicks, self._derive, self._refuse = dict(clicks or {}), derive, refuse
+        values = {n: getattr(target, n) for n in names}
+        disabled, texts = derive(values) if derive else ([], {})
+        super().__init__(spec=spec, values=values, disabled=disabled, texts=texts, **params)
+        target.param.watch(self._pull, names)
+
+    def _pull(self, *events):
+        values = {**self.values, **{e.name: e.new for e in events}}
+        self.values = values
+        if self._derive:
+            disabled, texts = self._derive(values)
+            if disabled != self.disabled:
+                self.disabled = disabled
+            if texts != self.texts:
+                self.texts = texts
+
+    def _handle_msg(self, data):
+        if not isinstance(data, dict):
+            return
+        if "click" in data:
+            action = self._clicks.get(data["click"])
+            if action is not None:
+                action()
+            return
+        name = data.get("name")
+        if name not in self._names:
+            return
+        text = str(data.get("value"))
+        if isinstance(data.get("value"), bool):
+            text = text.lower()
+        try:
+            value = convert(self._target.param[name], text)
+        except ValueError as exc:
+            if self._refuse:
+                self._refuse(f"{name} = {text[:40]!r} refused ({exc}); kept {getattr(self._target, name)!r}")
+            self.param.trigger("values")  # the input shows the value in force again
+        else:
+            setattr(self._target, name, value)
+        seq = data.get("seq")
+        if isinstance(seq, int) and not isinstance(seq, bool):
+            self.acked = {**self.acked, name: seq}  # after the value: see the module's docstring
+
+    _stylesheets = ["""
+:host { display: block; font-size: 13px; color: var(--design-background-text-color, inherit); }
+.sph1d-form.dark { color-scheme: dark; }
+.sph1d-form { display: flex; flex-direction: column; gap: 2px; padding: 2px 0 4px; }
+details { border: 1px solid rgba(128, 128, 128, 0.35); border-radius: 4px; margin: 4px 0; }
+summary { cursor: pointer; font-weight: 600; font-size: 15px; padding: 8px 10px;
+          background: rgba(128, 128, 128, 0.08); border-radius: 4px; }
+details[open] > summary { border-bottom: 1px solid rgba(128, 128, 128, 0.25); border-radius: 4px 4px 0 0; }
+details > .items { padding: 4px 0; }
+.row { display: flex; flex-direction: column; padding: 4px 10px; position: relative; }
+.head { display: flex; align-items: center; gap: 6px; min-height: 20px; }
+.head .label { flex: 1 1 auto; }
+.head .value { font-weight: 600; }
+.row.check .head { align-items: flex-start; }
+.row.check input { margin: 2px 6px 0 0; }
+input[type=range] { width: 100%; margin: 6px 0 2px; accent-color: var(--design-primary-color, #0072b5); }
+select, input[type=number] { width: 100%; box-sizing: border-box; padding: 5px 6px; margin-top: 3px;
+  font: inherit; border: 1px solid rgba(128, 128, 128, 0.6); border-radius: 4px; }
+.radios { display: flex; margin-top: 3px; }
+.radios label { flex: 1 1 0; text-align: center; padding: 5px 0; cursor: pointer;
+  border: 1px solid rgba(128, 128, 128, 0.6); }
+.radios label:first-child { border-radius: 4px 0 0 4px; }
+.radios label:last-child { border-radius: 0 4px 4px 0; }
+.radios input { position: absolute; opacity: 0; pointer-events: none; }
+.radios label.on { background: rgba(128, 128, 128, 0.25); font-weight: 600; }
+.buttons { flex-direction: row; gap: 20px; padding: 6px 10px; }
+button { font: inherit; padding: 6px 14px; border-radius: 4px; cursor: pointer;
+  border: 1px solid rgba(128, 128, 128, 0.6); background: rgba(128, 128, 128, 0.1); color: inherit; }
+button.primary { background: var(--design-primary-color, #0072b5); border-color: transparent; color: #fff; }
+:disabled, .disabled { opacity: 0.55; cursor: not-allowed; }
+.text, .note { padding: 2px 10px; font-size: 12px; }
+.text table { border-collapse: collapse; font-size: 12px; width: 100%; }
+.text th, .text td { text-align: right; padding: 1px 3px; border-bottom: 1px solid rgba(128, 128, 128, 0.3); }
+.text th:first-child, .text td:first-child, .text th:nth-child(2), .text td:nth-child(2) { text-align: left; }
+.tip { flex: 0 0 auto; width: 15px; height: 15px; border-radius: 50%; border: 1px solid currentColor;
+  font-size: 10px; line-height: 15px; text-align: center; opacity: 0.6; cursor: help; user-select: none; }
+.tip:hover, .tip:focus { opacity: 1; }
+.tip:hover::after, .tip:focus::after { content: attr(data-tip); position: absolute; right: 10px; top: 100%;
+  width: 240px; z-index: 20; background: #2b2b2b; color: #fff; padding: 6px 8px; border-radius: 4px;
+  font-size: 12px; font-weight: normal; line-height: 1.35; text-align: left; white-space: normal; opacity: 1; }
+"""]
+
+    _esm = """
+export function render({ model }) {
+  const form = document.createElement("div")
+  form.className = "sph1d-form" + (model.dark ? " dark" : "")
+  const controls = {}
+  const make = (tag, cls, text) => {
+    const e = document.createElement(tag)
+    if (cls) e.className = cls
+    if (text != null) e.textContent = text
+    return e
+  }
+  const tip = (text) => {
+    const t = make("span", "tip", "?")
+    t.tabIndex = 0
+    t.dataset.tip = text
+    t.setAttribute("role", "note")
+    t.setAttribute("aria-label", text)
+    return t
+  }
+  const shown = (c, v) => c.integer ? String(Math.round(Number(v))) : Number(v).toFixed(c.digits)
+  const sent = {}
+  const send = (name, value) => { sent[name] = (sent[name] || 0) + 1; model.send_msg({name, value, seq: sent[name]}) }
+  const settled = (name) => !sent[name] || (model.acked[name] || 0) >= sent[name]
+  function item(c) {
+    const row = make("div", "row " + c.kind)
+    if (c.name) row.dataset.name = c.name
+    if (c.kind === "note") { row.className = "note"; row.innerHTML = c.html; return row }
+    if (c.kind === "text") { row.className = "text sph1d-text-" + c.name; controls[c.name] = {text: row}; return row }
+    if (c.kind === "buttons") {
+      for (const b of c.buttons) {
+        const button = make("button", b.primary ? "primary" : "", b.label)
+        button.title = b.tip
+        button.addEventListener("click", () => model.send_msg({click: b.name}))
+        row.appendChild(button)
+      }
+      return row
+    }
+    const head = make("div", "head")
+    const label = make("label", "label")
+    const id = "sph1d-" + c.name
+    label.htmlFor = id
+    head.appendChild(label)
+    let input, set
+    if (c.kind === "check") {
+      input = make("input")
+      input.type = "checkbox"
+      head.prepend(input)
+      label.textContent = c.label
+      input.addEventListener("change", () => send(c.name, input.checked))
+      set = (v) => { input.checked = !!v }
+    } else if (c.kind === "slider") {
+      label.textContent = c.label + ": "
+      const value = make("span", "value")
+      label.appendChild(value)
+      input = make("input")
+      Object.assign(input, {type: "range", min: c.min, max: c.max, step: c.step})
+      input.addEventListener("input", () => { value.textContent = shown(c, input.value) })
+      input.addEventListener("change", () => send(c.name, Number(input.value)))
+      set = (v) => { input.value = v; value.textContent = shown(c, v) }
+    } else if (c.kind === "select") {
+      label.textContent = c.label
+      input = make("select")
+      for (const o of c.options) { const opt = make("option", null, o); opt.value = o; input.appendChild(opt) }
+      input.addEventListener("change", () => send(c.name, input.value))
+      set = (v) => { input.value = v }
+    } else if (c.kind === "number") {
+      label.textContent = c.label
+      input = make("input")
+      Object.assign(input, {type: "number", min: c.min, max: c.max, step: c.step})
+      input.addEventListener("change", () => send(c.name, input.value))
+      set = (v) => { if (form.getRootNode().activeElement !== input) input.value = v }
+    } else if (c.kind === "radio") {
+      label.textContent = c.label
+      input = make("div", "radios")
+      input.setAttribute("role", "radiogroup")
+      const boxes = c.options.map((o) => {
+        const l = make("label", null, o)
+        const r = make("input")
+        Object.assign(r, {type: "radio", name: id, value: o})
+        r.addEventListener("change", () => { if (r.checked) send(c.name, o) })
+        l.prepend(r)
+        input.appendChild(l)
+        return [l, r]
+      })
+      set = (v) => { for (const [l, r] of boxes) { r.checked = r.value === v; l.classList.toggle("on", r.checked) } }
+      controls[c.name] = {set, inputs: boxes.map(([, r]) => r)}
+    }
+    input.id = id
+    input.dataset.name = c.name
+    if (c.tip) head.appendChild(tip(c.tip))
+    row.appendChild(head)
+    if (c.kind !== "check") row.appendChild(input)
+    if (!controls[c.name]) controls[c.name] = {set, inputs: [input]}
+    return row
+  }
+  for (const s of model.spec) {
+    let box = form
+    if (s.title) {
+      const d = make("details")
+      d.open = !!s.open
+      d.appendChild(make("summary", null, s.title))
+      box = make("div", "items")
+      d.appendChild(box)
+      form.appendChild(d)
+    }
+    for (const c of s.items) box.appendChild(item(c))
+  }
+  const values = () => {
+    for (const [k, v] of Object.entries(model.values)) if (controls[k] && controls[k].set && settled(k)) controls[k].set(v)
+  }
+  const disabled = () => {
+    const off = new Set(model.disabled)
+    for (const [k, c] of Object.entries(controls)) for (const i of c.inputs || []) i.disabled = off.has(k)
+  }
+  const texts = () => { for (const [k, v] of Object.entries(model.texts)) if (controls[k] && controls[k].text) controls[k].text.innerHTML = v }
+  values(); disabled(); texts()
+  model.on("values", values)
+  model.on("acked", values)
+  model.on("disabled", disabled)
+  model.on("texts", texts)
+  return form
+}
+"""
