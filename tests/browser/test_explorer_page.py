@@ -64,6 +64,34 @@ def test_bad_url_values_are_refused_with_a_message(page, server):
     assert page.evaluate(CONTROL, "gap") == pytest.approx(0.0)
 
 
+def _shown_value(page, name):
+    return page.locator(f'.sph1d-form .row[data-name="{name}"] .value').inner_text()
+
+
+def test_a_library_material_locks_its_sliders_and_a_refused_value_is_said(page, server):
+    open_page(page, f"{server}/explorer?preset=test-case")
+    # Target layer 2's section is open: steel, in physical units at 10 km/s onto aluminium
+    control_input(page, "material_layer2").select_option("steel")
+    wait_for(page, lambda: page.evaluate(CONTROL, "material_layer2") == "steel"
+             and control_input(page, "rho0_layer2").is_disabled())
+    assert control_input(page, "ca_layer2").is_disabled() and not control_input(page, "rho0_layer1").is_disabled()
+    assert page.evaluate(CONTROL, "rho0_layer2") == pytest.approx(8000 / 2700, abs=1e-6)
+    assert page.evaluate(CONTROL, "ca_layer2") == pytest.approx(3.9, abs=1e-3)  # the paper's Table 3
+    wait_for(page, lambda: _shown_value(page, "rho0_layer2") == "2.963")
+    page.locator(".sph1d-form summary", has_text="Materials in physical units").click()
+    assert "Steel AISI 1045" in page.locator(".sph1d-form .sph1d-text-materials").inner_text()
+    # a time step beyond the bound, typed in the Advanced section's box: refused in one
+    # line, and the box shows the step in force again
+    page.locator(".sph1d-form summary", has_text="Advanced").click()
+    box = control_input(page, "dt")
+    box.fill("0.5")
+    box.press("Tab")
+    wait_for(page, lambda: page.locator(".sph1d-message", has_text="refused (out of range").count() > 0)
+    wait_for(page, lambda: box.input_value() != "" and float(box.input_value()) == pytest.approx(1e-4))
+    assert page.evaluate(CONTROL, "dt") == pytest.approx(1e-4) and "dt=0.0001" in page.url
+    assert_clean(page)
+
+
 MAP_POINT = """(xy) => { for (const root of Object.values(Bokeh.index)) {
     const v = root.owner.query_one((v) => v.model.type == 'Figure' && v.model.title != null
                                          && v.model.title.text.includes(' over '));
