@@ -201,7 +201,7 @@ export function render({ model }) {
       input = make("input")
       Object.assign(input, {type: "number", min: c.min, max: c.max, step: c.step})
       input.addEventListener("change", () => send(c.name, input.value))
-      set = (v) => { if (form.getRootNode().activeElement !== input) input.value = v }
+      set = (v) => { input.value = v }
     } else if (c.kind === "radio") {
       label.textContent = c.label
       input = make("div", "radios")

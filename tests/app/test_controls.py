@@ -31,6 +31,7 @@ def test_every_control_is_a_parameter_of_the_explorer_within_its_bounds(form_pag
     assert len(named) == 28 and set(form.values) == set(named)
     for name, c in named.items():
         assert form.values[name] == getattr(e, name)
+        assert len(c["tip"]) > 20 and "\n" not in c["tip"], name  # its meaning in a sentence, on hover
         if c["kind"] == "slider":
             assert (c["min"], c["max"]) == e.param[name].bounds and c["step"] == e.param[name].step
         if c["kind"] in ("select", "radio"):
