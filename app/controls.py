@@ -67,12 +67,12 @@ class Controls(JSComponent):
         if not isinstance(data, dict):
             return
         if "click" in data:
-            action = self._clicks.get(data["click"])
+            action = self._clicks.get(data["click"]) if isinstance(data["click"], str) else None
             if action is not None:
                 action()
             return
         name = data.get("name")
-        if name not in self._names:
+        if not isinstance(name, str) or name not in self._names:
             return
         text = str(data.get("value"))
         if isinstance(data.get("value"), bool):

@@ -76,7 +76,7 @@ def test_unknown_names_and_other_messages_change_nothing(form_page):
     e, form = form_page
     values = dict(form.values)
     for msg in ({"name": "__class__", "value": 1}, {"name": "status", "value": "x"}, "alpha_rho", None, [1],
-                {"click": "self-destruct"}, {}):
+                {"click": "self-destruct"}, {"click": ["next"]}, {"name": ["alpha_rho"], "value": 1}, {}):
         form._handle_msg(msg)
     assert form.values == values and e.status != "x" and e.message == ""
 
