@@ -135,7 +135,8 @@ button.primary { background: var(--design-primary-color, #0072b5); border-color:
 export function render({ model }) {
   const form = document.createElement("div")
   form.className = "sph1d-form" + (model.dark ? " dark" : "")
-  const controls = {}
+  const controls = {}  // name -> {set, inputs}: what values() and disabled() reach
+  const blocks = {}  // name -> the element of a text block (texts())
   const make = (tag, cls, text) => {
     const e = document.createElement(tag)
     if (cls) e.className = cls
@@ -158,7 +159,7 @@ export function render({ model }) {
     const row = make("div", "row " + c.kind)
     if (c.name) row.dataset.name = c.name
     if (c.kind === "note") { row.className = "note"; row.innerHTML = c.html; return row }
-    if (c.kind === "text") { row.className = "text sph1d-text-" + c.name; controls[c.name] = {text: row}; return row }
+    if (c.kind === "text") { row.className = "text sph1d-text-" + c.name; blocks[c.name] = row; return row }
     if (c.kind === "buttons") {
       for (const b of c.buttons) {
         const button = make("button", b.primary ? "primary" : "", b.label)
@@ -173,7 +174,7 @@ export function render({ model }) {
     const id = "sph1d-" + c.name
     label.htmlFor = id
     head.appendChild(label)
-    let input, set
+    let input, set, inputs
     if (c.kind === "check") {
       input = make("input")
       input.type = "checkbox"
@@ -216,14 +217,14 @@ export function render({ model }) {
         return [l, r]
       })
       set = (v) => { for (const [l, r] of boxes) { r.checked = r.value === v; l.classList.toggle("on", r.checked) } }
-      controls[c.name] = {set, inputs: boxes.map(([, r]) => r)}
+      inputs = boxes.map(([, r]) => r)
     }
     input.id = id
     input.dataset.name = c.name
     if (c.tip) head.appendChild(tip(c.tip))
     row.appendChild(head)
     if (c.kind !== "check") row.appendChild(input)
-    if (!controls[c.name]) controls[c.name] = {set, inputs: [input]}
+    controls[c.name] = {set, inputs: inputs || [input]}
     return row
   }
   for (const s of model.spec) {
@@ -239,13 +240,13 @@ export function render({ model }) {
     for (const c of s.items) box.appendChild(item(c))
   }
   const values = () => {
-    for (const [k, v] of Object.entries(model.values)) if (controls[k] && controls[k].set && settled(k)) controls[k].set(v)
+    for (const [k, v] of Object.entries(model.values)) if (controls[k] && settled(k)) controls[k].set(v)
   }
   const disabled = () => {
     const off = new Set(model.disabled)
-    for (const [k, c] of Object.entries(controls)) for (const i of c.inputs || []) i.disabled = off.has(k)
+    for (const [k, c] of Object.entries(controls)) for (const i of c.inputs) i.disabled = off.has(k)
   }
-  const texts = () => { for (const [k, v] of Object.entries(model.texts)) if (controls[k] && controls[k].text) controls[k].text.innerHTML = v }
+  const texts = () => { for (const [k, v] of Object.entries(model.texts)) if (blocks[k]) blocks[k].innerHTML = v }
   values(); disabled(); texts()
   model.on("values", values)
   model.on("acked", values)
