@@ -14,10 +14,12 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
 from playwright.sync_api import sync_playwright  # noqa: E402
 
 from app.devserver import free_port, start_server, stop_server  # noqa: E402
+from pagejs import control_input  # noqa: E402
 
 HOOK = """() => {
   window.__frames = []; window.__gauge_done = null;
@@ -57,8 +59,8 @@ def main():
             print(f"frames reaching the page during playback    : {fps:7.1f} /s over {span:.1f} s "
                   f"({len(frames)} frames; target >= 20)")
 
-            handle = page.locator(".bk-input-group", has_text="alpha_rho").locator(".noUi-handle").first
-            handle.click()
+            handle = control_input(page, "alpha_rho")  # the sidebar's range input (app.controls)
+            handle.focus()
             page.wait_for_timeout(500)
             lat = []
             for k in range(8):
