@@ -15,10 +15,12 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from playwright.sync_api import sync_playwright  # noqa: E402
 
 from app.devserver import free_port, start_server, stop_server  # noqa: E402
+from browsers import launch, local_only  # noqa: E402
 from pagejs import control_input  # noqa: E402
 
 HOOK = """() => {
@@ -39,10 +41,8 @@ def main():
     proc = start_server(port)
     try:
         with sync_playwright() as p:
-            browser = p.chromium.launch(executable_path="/usr/bin/chromium",
-                                        args=["--no-sandbox", "--disable-gpu", "--disable-background-networking"])
-            page = browser.new_page(viewport={"width": 1900, "height": 1150})
-            page.route("**/*", lambda r: r.continue_() if "127.0.0.1" in r.request.url or "localhost" in r.request.url else r.abort())
+            browser = launch(p)
+            page = local_only(browser.new_page(viewport={"width": 1900, "height": 1150}))
             page.goto(f"http://127.0.0.1:{port}/explorer")
             page.wait_for_function("() => window.Bokeh && Bokeh.documents.length > 0 && "
                                    "Array.from(Bokeh.documents[0].all_models).some(m => m.type === 'ColumnDataSource' && 'A' in m.data)")

@@ -30,6 +30,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from app.devserver import free_port, start_server, stop_server, wait_pool_full  # noqa: E402
+from browsers import launch, local_only  # noqa: E402
 from room import FIRST_FRAME  # noqa: E402
 
 FLOOR = ROOT / "benchmarks" / "floor"
@@ -57,9 +58,7 @@ def visit(browser, url):
     """One new visitor: (first frame ms, domInteractive ms, {metric: ms})."""
     ctx = browser.new_context(viewport={"width": 1280, "height": 720})
     try:
-        page = ctx.new_page()
-        page.route("**/*", lambda r: r.continue_() if "localhost" in r.request.url
-                   or "127.0.0.1" in r.request.url else r.abort())
+        page = local_only(ctx.new_page())
         cdp = ctx.new_cdp_session(page)
         cdp.send("Performance.enable")
         page.goto(url, wait_until="commit")
@@ -78,22 +77,20 @@ def main():
     parser.add_argument("--gap", type=float, default=4.0, help="seconds between visits (default 4)")
     args = parser.parse_args()
     from playwright.sync_api import sync_playwright
-    procs, pages = [], {}
+    floors, explorer, pages = [], None, {}
     try:
         for label, tool, script in (("bokeh serve, one figure", "bokeh", "one_figure.py"),
                                     ("bokeh serve, four figures", "bokeh", "four_figures.py"),
                                     ("panel serve, one figure", "panel", "one_panel.py")):
             proc, url = serve(tool, script, free_port())
-            procs.append(proc)
+            floors.append(proc)
             pages[label] = url
         explorer = start_server(free_port())
-        procs.append(explorer)
         wait_pool_full(explorer)
         pages["the explorer (make serve's process)"] = f"http://localhost:{explorer.port}/explorer"
         results = {label: [] for label in pages}
         with sync_playwright() as p:
-            browser = p.chromium.launch(executable_path="/usr/bin/chromium",
-                                        args=["--no-sandbox", "--disable-gpu", "--disable-background-networking"])
+            browser = launch(p)
             for label, url in pages.items():  # one visit each first: the servers' own first requests
                 visit(browser, url)
             for _ in range(args.visits):
@@ -102,12 +99,11 @@ def main():
                     results[label].append(visit(browser, url))
             browser.close()
     finally:
-        for proc in procs:
-            if hasattr(proc, "log_path"):
-                stop_server(proc)
-            else:
-                proc.terminate()
-                proc.wait(10)
+        for proc in floors:
+            proc.terminate()
+            proc.wait(10)
+        if explorer is not None:
+            stop_server(explorer)
     print(f"navigation -> first frame, chromium 1280x720, {args.visits} new visitors per page, "
           f"alternated ({time.strftime('%Y-%m-%d %H:%M')}):")
     for label, rows in results.items():

@@ -29,8 +29,10 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "server"))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from app import visitors  # noqa: E402
+from browsers import launch, local_only  # noqa: E402
 from app.cluster import start_cluster  # noqa: E402
 from app.devserver import (cpu_seconds, free_port, pool_state, rss_mb, start_server, stop_server,  # noqa: E402
                            thread_count as threads, wait_pool_full)
@@ -50,13 +52,10 @@ FIRST_FRAME = """() => { if (!(window.Bokeh && Bokeh.documents.length)) return f
 def one_browser(url):
     from playwright.sync_api import sync_playwright
     with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path="/usr/bin/chromium",
-                                    args=["--no-sandbox", "--disable-gpu", "--disable-background-networking"])
+        browser = launch(p)
         results = []
         for _ in range(3):
-            page = browser.new_page(viewport={"width": 1280, "height": 720})
-            page.route("**/*", lambda r: r.continue_() if "127.0.0.1" in r.request.url
-                       or "localhost" in r.request.url else r.abort())
+            page = local_only(browser.new_page(viewport={"width": 1280, "height": 720}))
             page.goto(f"{url}/explorer", wait_until="commit")
             page.wait_for_function(FIRST_FRAME, polling="raf", timeout=60000)
             first = page.evaluate("() => window.__frames[0]")  # ms since navigation started

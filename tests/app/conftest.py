@@ -10,7 +10,7 @@ from panel.io.state import set_curdoc
 @pytest.fixture(scope="session", autouse=True)
 def compiled_solver():
     """The solver's kernels compiled (or loaded from Numba's cache) once, before any test:
-    a fresh clone compiles them in 5-10 s, ~40 s on this machine in a slow hour, and that
+    a fresh clone compiles them in 5-10 s, 29 s on this machine in a slow hour (2026-12-21), and that
     belongs to no test's wait for a run (``tick_until``'s 30 s)."""
     import solver
     solver.warm_up()
