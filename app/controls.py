@@ -8,14 +8,16 @@ this machine (benchmarks/page_build.py). Here they are one model whose
 built with the page at no server cost.
 
 The browser's range, checkbox, select, radio and number inputs stand in for
-Panel's widgets. A slider is applied on release (its ``change`` event), as the
-throttled sliders were; its label follows while it is dragged.
+Panel's widgets. A slider sends its value as it is dragged (its ``input`` events,
+at most one every ``LIVE_MS`` and only while none is unanswered: the server's
+queue runs the newest value once the run under way is done, ``live``) and again
+on release (its ``change`` event), whose run always ends the drag.
 
 Both ways:
 - server -> browser: ``values`` (name -> value of the target's parameters),
   ``disabled`` (names) and ``texts`` (name -> HTML of a text block), kept from
   the target's parameters by one watcher;
-- browser -> server: a message per change, ``{"name", "value"}``, or
+- browser -> server: a message per change, ``{"name", "value", "live"}``, or
   ``{"click"}`` for a button. A value is checked as a URL value is
   (app.query.convert: the parameter's type and bounds); a refused one is said
   in one line (``refuse``) and the input shows the current value again.
@@ -27,10 +29,16 @@ Both ways:
   pull back a slider moved again meanwhile (five quick arrow presses, a drag).
 """
 
+import contextlib
+
 import param
 from panel.custom import JSComponent
+from panel.io import hold
 
 from .query import convert
+
+#: the least time between two values of a dragged slider sent to the server
+LIVE_MS = 60
 
 
 class Controls(JSComponent):
@@ -41,21 +49,35 @@ class Controls(JSComponent):
     dark = param.Boolean(default=False, doc="the page's dark theme (the inputs' colours)")
     acked = param.Dict(default={}, doc="name -> the number of the page's last message taken for it")
 
-    def __init__(self, target, spec, clicks=None, derive=None, refuse=None, **params):
+    live_ms = param.Integer(default=LIVE_MS, doc="the least time between two values of a dragged slider")
+
+    def __init__(self, target, spec, clicks=None, derive=None, refuse=None, setter=None, **params):
         """``target``: the Parameterized whose parameters the inputs set; ``clicks``:
         button name -> callable; ``derive(values) -> (disabled, texts)``; ``refuse(text)``
-        says why a value from the browser was not taken."""
+        says why a value from the browser was not taken; ``setter(name, value, live)``
+        sets it (default: setattr on the target; ``live``: a slider still dragged)."""
         names = [c["name"] for s in spec for c in s["items"] if c["kind"] not in ("buttons", "text", "note")]
         self._target, self._names = target, frozenset(names)
+        self._from_page = None  # (name, value) being set from the page: not echoed back
+        self._acks = {}  # name -> number of the page's last message taken, not sent yet
         self._clicks, self._derive, self._refuse = dict(clicks or {}), derive, refuse
+        self._setter = setter or (lambda name, value, live: setattr(target, name, value))
         values = {n: getattr(target, n) for n in names}
         disabled, texts = derive(values) if derive else ([], {})
         super().__init__(spec=spec, values=values, disabled=disabled, texts=texts, **params)
         target.param.watch(self._pull, names)
 
     def _pull(self, *events):
+        if self._from_page is not None and all((e.name, e.new) == self._from_page for e in events):
+            with param.parameterized.discard_events(self):  # the page has it already (see _take)
+                self.values = {**self.values, **{e.name: e.new for e in events}}
+            return
         values = {**self.values, **{e.name: e.new for e in events}}
-        self.values = values
+        if self._acks:
+            self.values, self.acked = values, {**self.acked, **self._acks}  # acked after the values
+            self._acks = {}
+        else:
+            self.values = values
         if self._derive:
             disabled, texts = self._derive(values)
             if disabled != self.disabled:
@@ -66,6 +88,20 @@ class Controls(JSComponent):
     def _handle_msg(self, data):
         if not isinstance(data, dict):
             return
+        # the changes this message makes (the value, its echo, the locks, the run's
+        # start) leave as one websocket message: Panel holds its own widgets' changes,
+        # not a component message's
+        doc = self._document()
+        with (hold(doc) if doc is not None and doc.session_context is not None else contextlib.nullcontext()):
+            self._take(data)
+
+    def _document(self):
+        for ref, (model, _) in self._models.items():
+            if model.document is not None:
+                return model.document
+        return None
+
+    def _take(self, data):
         if "click" in data:
             action = self._clicks.get(data["click"]) if isinstance(data["click"], str) else None
             if action is not None:
@@ -83,11 +119,25 @@ class Controls(JSComponent):
             if self._refuse:
                 self._refuse(f"{name} = {text[:40]!r} refused ({exc}); kept {getattr(self._target, name)!r}")
             self.param.trigger("values")  # the input shows the value in force again
-        else:
-            setattr(self._target, name, value)
-        seq = data.get("seq")
+            self._ack(name, data.get("seq"), now=True)
+            return
+        # a value the page set itself is not echoed, nor its number acknowledged on its
+        # own: the next change the server sends carries both (``_pull``), so a slider
+        # move costs no message back; what the value changes (locks, texts, other
+        # values: a library material) is sent at once, with the acknowledgement
+        self._ack(name, data.get("seq"))
+        self._from_page = (name, value)
+        try:
+            self._setter(name, value, data.get("live") is True)
+        finally:
+            self._from_page = None
+
+    def _ack(self, name, seq, now=False):
         if isinstance(seq, int) and not isinstance(seq, bool):
-            self.acked = {**self.acked, name: seq}  # after the value: see the module's docstring
+            self._acks[name] = seq
+        if now and self._acks:
+            self.acked, self._acks = {**self.acked, **self._acks}, {}
+
 
     _stylesheets = ["""
 :host { display: block; font-size: 13px; color: var(--design-background-text-color, inherit); }
@@ -153,7 +203,10 @@ export function render({ model }) {
   }
   const shown = (c, v) => c.integer ? String(Math.round(Number(v))) : Number(v).toFixed(c.digits)
   const sent = {}
-  const send = (name, value) => { sent[name] = (sent[name] || 0) + 1; model.send_msg({name, value, seq: sent[name]}) }
+  const send = (name, value, live = false) => {
+    sent[name] = (sent[name] || 0) + 1
+    model.send_msg({name, value, seq: sent[name], live})
+  }
   const settled = (name) => !sent[name] || (model.acked[name] || 0) >= sent[name]
   function item(c) {
     const row = make("div", "row " + c.kind)
@@ -188,8 +241,21 @@ export function render({ model }) {
       label.appendChild(value)
       input = make("input")
       Object.assign(input, {type: "range", min: c.min, max: c.max, step: c.step})
-      input.addEventListener("input", () => { value.textContent = shown(c, input.value) })
-      input.addEventListener("change", () => send(c.name, Number(input.value)))
+      // while dragged: the newest value, at most every live_ms and only once the last is answered
+      let timer = null
+      const live = () => {
+        timer = null
+        if (!settled(c.name)) { timer = setTimeout(live, model.live_ms); return }
+        if (Number(input.value) !== Number(model.values[c.name])) send(c.name, Number(input.value), true)
+      }
+      input.addEventListener("input", () => {
+        value.textContent = shown(c, input.value)
+        if (timer === null) timer = setTimeout(live, model.live_ms)
+      })
+      input.addEventListener("change", () => {
+        if (timer !== null) { clearTimeout(timer); timer = null }
+        send(c.name, Number(input.value))
+      })
       set = (v) => { input.value = v; value.textContent = shown(c, v) }
     } else if (c.kind === "select") {
       label.textContent = c.label

@@ -1,420 +1,129 @@
-"""Putting a built page into a session's document cheaply."""
-
-import ctypes
-import gc
-import time
-
-
-def serve_page(page, doc, title=None):
-    """``page.server_doc(doc)`` with the document's model index rebuilt once.
-
-    Panel's template adds its roots one by one and Bokeh walks every model of
-    the document again after each (Document.models.recompute); held in one
-    freeze, the walk runs once at the end."""
-    with doc.models.freeze():
-        page.server_doc(doc, title=title)
-    return doc
-
-
-_IMMUTABLE = (int, float, str, bool, type(None))
-
-
-def _immutable(value):
-    """A number, a text, a boolean, None, or a tuple of them: the same value every time,
-    and no model inside."""
-    return type(value) in _IMMUTABLE or (type(value) is tuple and all(type(v) in _IMMUTABLE for v in value))
-
-
-def cache_bokeh_defaults():
-    """Once per process: Bokeh computes a property's default anew on every read of an
-    unset property (Property.themed_default: copy, validate, transform), ~22,000 times
-    per page, most of them when the document is serialised. A default that is an
-    immutable value (a number, a string, None, a tuple of them) is the same every time
-    for the same class and property, so it is kept after the first computation, and
-    read back at once where the property's default is never an "unstable" one. A
-    theme's override of the property and any other default (a list, a dict, a model,
-    a function) go through Bokeh's code as before. The page serialises to the same
-    JSON (tests/app/test_page_build.py). A page's build took 562 ms against 701 with
-    Bokeh's own code (median of 20, alternated in one process, 2026-12-18; 601 ms with
-    the first cache alone); its serialisation ~60 ms against ~140.
-
-    A default that is an empty list, dict or set (``tags``, ``js_event_callbacks``,
-    ``js_property_callbacks``, ``subscribed_events``, ``stylesheets``, ...) is a new
-    container on every model: Bokeh makes it for each of them when the model is made
-    (HasProps.__init__ fills its per-instance defaults), ~5,500 times per page, each a
-    copy, a validation and a wrap. Once the first one is known to be an empty Bokeh
-    container from an empty, non-function default, the next is a new empty container
-    of that type at once (Bokeh's own code then registers its owner as before)."""
-    from bokeh.core.property import bases
-    original = bases.Property.themed_default
-    if getattr(original, "_sph1d_cached", False):
-        return
-    from bokeh.core.property.wrappers import PropertyValueDict, PropertyValueList, PropertyValueSet
-    kept = {}
-    empty = {}  # key -> the container type of a default that is an empty list, dict or set
-    containers = (PropertyValueList, PropertyValueDict, PropertyValueSet)
-
-    def themed_default(self, cls, name, theme_overrides, *, no_eval=False):
-        if theme_overrides is not None and name in theme_overrides:
-            return original(self, cls, name, theme_overrides, no_eval=no_eval)
-        key = (id(self), cls, name, no_eval)  # self lives as long as cls, which the key holds
-        hit = kept.get(key)
-        if hit is not None:
-            return hit[0]
-        fresh = empty.get(key)
-        if fresh is not None:
-            return fresh()
-        value = original(self, cls, name, theme_overrides, no_eval=no_eval)
-        if _immutable(value):
-            kept[key] = (value,)
-        elif type(value) in containers and not value:
-            raw = cls._overridden_defaults().get(name, self._default)
-            if type(raw) in (list, dict, set) and not raw:  # not a function's value: empty every time
-                empty[key] = type(value)
-        return value
-
-    themed_default._sph1d_cached = True
-    themed_default.original = original
-    bases.Property.themed_default = themed_default
-
-    # the read of an unset property itself (PropertyDescriptor._get_default): a kept
-    # default is returned before Bokeh looks for a theme's value in vain, recomputes
-    # it and asks whether it is an "unstable" (per-instance) one, for the properties
-    # whose defaults never are (an unstable default is registered with its model and
-    # then serialised: those still go through Bokeh's code)
-    from bokeh.core.property import descriptors
-    original_get = descriptors.PropertyDescriptor._get_default
-    stable = {}  # id(property) -> its default is never unstable
-
-    def _get_default(self, obj):
-        themed = obj.themed_values()
-        if themed is None or self.name not in themed:
-            hit = kept.get((id(self.property), type(obj), self.name, False))
-            if hit is not None:
-                ok = stable.get(id(self.property))
-                if ok is None:
-                    ok = stable[id(self.property)] = not self.property._may_have_unstable_default()
-                if ok:
-                    return hit[0]
-        return original_get(self, obj)
-
-    _get_default.original = original_get
-    descriptors.PropertyDescriptor._get_default = _get_default
-
-    # whether a property's default is per instance (a function, a model): Bokeh asks it of
-    # every property of every new model (HasProps.__init__, ~13,500 times per page) and
-    # again on reads; the answer depends only on the property and the model's class
-    # (its __overridden_defaults__, fixed when the class is made)
-    original_unstable = descriptors.PropertyDescriptor.has_unstable_default
-    unstable = {}  # (id(descriptor), class) -> the answer
-
-    def has_unstable_default(self, obj):
-        key = (id(self), type(obj))  # the descriptor lives as long as the class, which the key holds
-        hit = unstable.get(key)
-        if hit is None:
-            hit = unstable[key] = original_unstable(self, obj)
-        return hit
-
-    has_unstable_default.original = original_unstable
-    descriptors.PropertyDescriptor.has_unstable_default = has_unstable_default
-
-
-def serialise_set_properties_only():
-    """Once per process: Bokeh serialises a model by reading every one of its properties
-    (HasProps.query_properties_with_values) and only then drops those left at their
-    defaults: ~8,400 reads of unset properties for the ~1,200 it sends of a page's 385
-    models. This reads only the properties it sends: the ones set on the model, its
-    "unstable" (per-instance) defaults and a theme's values, in Bokeh's order, with
-    Bokeh's rule for unchanged containers. Any other query (with the defaults) is
-    Bokeh's own. The page serialises to the same JSON (tests/app/test_page_build.py);
-    its serialisation took 37 ms against 61 (27-28 ms with the two below; 2026-12-18,
-    AMD EPYC), and a pooled page that takes a teacher's link is serialised again for
-    each visitor."""
-    from bokeh.core.has_props import HasProps
-    from bokeh.core.property.descriptors import UnsetValueError
-    from bokeh.core.property.wrappers import PropertyValueContainer
-    original = HasProps.query_properties_with_values
-    if getattr(original, "_sph1d_set_only", False):
-        return
-
-    def query_properties_with_values(self, query, *, include_defaults=True, include_undefined=False):
-        if include_defaults:
-            return original(self, query, include_defaults=True, include_undefined=include_undefined)
-        unstable = self._unstable_default_values
-        themed = self.themed_values() or {}
-        selected = self._property_values.keys() | unstable.keys() | themed.keys()
-        result = {}
-        for key in self.properties(_with_props=True):
-            if key not in selected:
-                continue
-            descriptor = self.lookup(key)
-            if not query(descriptor):
-                continue
-            try:
-                value = descriptor.get_value(self)
-            except UnsetValueError:
-                if not include_undefined:
-                    raise
-                from bokeh.core.property.singletons import Undefined
-                value = Undefined
-            else:
-                if key not in themed and key in unstable and isinstance(value, PropertyValueContainer):
-                    continue
-            result[key] = value
-        return result
-
-    query_properties_with_values._sph1d_set_only = True
-    query_properties_with_values.original = original
-    HasProps.query_properties_with_values = query_properties_with_values
-
-
-def walk_set_references_only():
-    """Once per process: Bokeh finds a document's models (Document.models.recompute,
-    Model.references, select) by reading every property that may hold a model, on every
-    model, set or not: a page's walk reads ~9,000 of them, and it runs after each change
-    of the page's model graph, once in a page's build, 6 more times in Panel's template
-    (panel.io.model.remove_root) and in each of its Bokeh panes. A property left unset
-    whose default is a number, a text, a boolean, None or a tuple of them holds no
-    model, so the walk skips it; every other property is read as before (an unset
-    per-instance default, a Toolbar say, is made by that read, as in Bokeh's walk), in
-    Bokeh's order, and the values read are visited without the import Bokeh's visit
-    runs each time. The document holds the same models (tests/app/test_page_build.py)."""
-    from bokeh.model import util
-    original = util.visit_immediate_value_references
-    if getattr(original, "_sph1d_set_only", False):
-        return
-    from bokeh.core.has_props import HasProps
-    from bokeh.model import Model
-    from bokeh.util.dataclasses import entries, is_dataclass
-    empty = {}  # (class, property name) -> True if its default holds no model
-    scalars = {int, float, str, bool, type(None)}
-
-    def visit(obj, visitor):
-        # Bokeh's visit_value_and_its_immediate_references, without the import it runs
-        # on every call (~8,400 per page), and with None and booleans returned at once
-        typ = type(obj)
-        if typ in scalars:
-            return
-        if typ is list or issubclass(typ, (list, tuple)):
-            for item in obj:
-                visit(item, visitor)
-        elif issubclass(typ, dict):
-            for key, item in obj.items():
-                visit(key, visitor)
-                visit(item, visitor)
-        elif issubclass(typ, HasProps):
-            if issubclass(typ, Model):
-                visitor(obj)
-            else:
-                visit_immediate_value_references(obj, visitor)
-        elif is_dataclass(obj):
-            for _, item in entries(obj):
-                visit(item, visitor)
-
-    def holds_nothing(cls, name):
-        prop = cls.lookup(name).property
-        default = cls._overridden_defaults().get(name, prop._default)
-        ok = not callable(default) and _immutable(default)
-        empty[(cls, name)] = ok
-        return ok
-
-    def visit_immediate_value_references(value, visitor):
-        if not isinstance(value, HasProps):
-            return visit(value, visitor)
-        cls, set_values, unstable = type(value), value._property_values, value._unstable_default_values
-        themed = value.themed_values() or ()
-        for attr in value.properties_with_refs():
-            if attr in set_values:  # the reads of Bokeh's descriptor, without its calls
-                child = set_values[attr]
-            elif attr in themed:
-                child = getattr(value, attr)
-            elif attr in unstable:
-                child = unstable[attr]
-            else:
-                ok = empty.get((cls, attr))
-                if ok or (ok is None and holds_nothing(cls, attr)):
-                    continue
-                child = getattr(value, attr)
-            visit(child, visitor)
-
-    visit_immediate_value_references._sph1d_set_only = True
-    visit_immediate_value_references.original = original
-    util.visit_immediate_value_references = visit_immediate_value_references
-
-
-def read_themed_values_directly():
-    """Once per process: HasProps.themed_values is ``getattr(self, "__themed_values__",
-    None)``, and for the models without a theme's values (most) that getattr fails
-    through HasProps.__getattr__ and an AttributeError. Bokeh asks it for every
-    property it reads, sets or serialises; a read of the instance's dict gives the same
-    answer (the class has no such attribute) at a fraction of the cost: the page's
-    serialisation took 28.6 ms against 39.3 (median of 15, alternated, 2026-12-18)."""
-    from bokeh.core.has_props import HasProps
-    if getattr(HasProps.themed_values, "_sph1d_direct", False):
-        return
-    original = HasProps.themed_values
-
-    def themed_values(self):
-        return self.__dict__.get("__themed_values__")
-
-    themed_values._sph1d_direct = True
-    themed_values.original = original
-    HasProps.themed_values = themed_values
-
-
-def skip_error_diagnostics():
-    """Bokeh's own setting for its "expensive error diagnostics", off for the server
-    unless BOKEH_PERFORM_ERROR_DIAGNOSTICS says otherwise: with them on, every callback
-    registered with on_change is checked with inspect.signature (Panel registers ~330
-    per page), and a misspelt attribute gets close-match suggestions. Off, a page builds
-    in 382-403 ms against 402-425 (Explorer to get_root, medians of 12 alternated, two
-    processes, 2026-12-18). The app tests (tests/app) build the page with them on, so a
-    callback of the wrong signature still fails there."""
-    import os
-
-    from bokeh.settings import settings
-    if "BOKEH_PERFORM_ERROR_DIAGNOSTICS" not in os.environ:
-        settings.perform_error_diagnostics.set_value(False)
-
-
-def list_synced_params_once():
-    """Once per process: Panel's Syncable._init_params, which gives a component's first
-    Bokeh properties, asks for the list of synced parameters (a property that builds it
-    anew from all of the component's parameters) once for each parameter: ~1,900 lists
-    per page for its ~65 components that use it. This builds it once per call; the
-    same parameters, in the same order (Panel 1.9 and 1.10 have the same method)."""
-    from panel.reactive import Syncable
-    original = Syncable._init_params
-    if getattr(original, "_sph1d_once", False):
-        return
-
-    def _init_params(self):
-        synced = set(self._synced_params)
-        params = {}
-        for p in self.param:
-            if p in synced:
-                v = getattr(self, p)
-                if v is not None:
-                    params[p] = v
-        return params
-
-    _init_params._sph1d_once = True
-    _init_params.original = original
-    Syncable._init_params = _init_params
-
-
-def speed_up_bokeh(defaults=True, serialisation=True, diagnostics=True):
-    """The six above, once per process (the server's start-up, app/explorer.py).
-    benchmarks/page_build.py leaves parts out to measure them: ``defaults`` the cache
-    of defaults and the synced parameters listed once, ``serialisation`` the set-only
-    serialisation and walk and the direct theme values, ``diagnostics`` turning Bokeh's
-    error diagnostics off."""
-    if defaults:
-        cache_bokeh_defaults()
-        list_synced_params_once()
-    if serialisation:
-        serialise_set_properties_only()
-        walk_set_references_only()
-        read_themed_values_directly()
-    if diagnostics:
-        skip_error_diagnostics()
-
-
-GC_THRESHOLDS = (20000, 10, 5000)  # young, middle, oldest (tune_gc)
-
-
-def tune_gc():
-    """Once, after warm-up: make the cyclic GC cheap for a process that builds pages.
-
-    A page is ~100,000 Python objects; with the default thresholds the GC scans
-    the whole heap (every open page) again every few pages, which made a crowd's
-    pages several times slower (100 visitors over 60 s: median 5.0 s with the
-    default, 1.0 s with these). The start-up objects are frozen out of its scans,
-    it runs less often, and the full collection runs when pages are closed
-    (``release_memory_soon``), where the garbage is. The middle generation is collected
-    after 10 young collections rather than 50 (with the oldest after 5,000 of those, as
-    often as before): it holds what survived since its last collection, up to ~1M
-    objects of new pages, and one collection of it held the loop for 470-480 ms while
-    50 pages were built; now 7 of at most 120-127 ms, 690-760 ms in all, where the one
-    was ~680 ms of the same work (in-process, 50 pages kept, 2026-12-18)."""
-    gc.freeze()
-    gc.set_threshold(*GC_THRESHOLDS)
-    defer_panels_collection()
-
-
-def defer_panels_collection():
-    """Panel runs its own full collection 5 s after a document is destroyed (debounced,
-    ``panel.io.document._garbage_collect``, Panel 1.9 and 1.10), and the explorer's
-    pages then ran ours too: two scans of the whole process, ~1 s each with the pools
-    full, one after the other. Panel's now asks for ours (``release_memory_soon``: one
-    collection, when no page plays, and the memory given back to the OS)."""
-    from panel.io import document
-    if getattr(document._garbage_collect, "_sph1d", False):
-        return
-
-    def _garbage_collect():  # a task Panel runs on the server's event loop
-        release_memory_soon()
-
-    _garbage_collect._sph1d = True
-    _garbage_collect.original = document._garbage_collect
-    document._garbage_collect = _garbage_collect
-
-
-
-_trim = {"pending": False, "since": 0.0, "busy": None}
-
-#: the longest a release waits for a quiet moment (a page that plays all lesson long)
-RELEASE_WAIT_S = 60.0
-#: a callback this late means the loop still has work queued (here and in app.pool)
-LATE_S = 0.05
-
-
-def release_memory_soon(delay=5.0, busy=None):
-    """After sessions are destroyed: ``delay`` s later, at a moment when ``busy()`` is
-    false, collect their cyclic garbage (Bokeh documents and models refer to each
-    other) and give the freed memory back to the OS (glibc's malloc_trim; the servers
-    run with PYTHONMALLOC=malloc, app.devserver, so that Python objects live in malloc's
-    heap and a class that has left leaves no resident memory behind). Call on the event
-    loop. The collection scans every object of the process: with the page pools full,
-    1.0-1.3 s of the loop on the AMD EPYC machine (2026-12-18), and it ran 5 s after any
-    closed page, as a frozen playback for every page of that process and a second's wait
-    for the visitors arriving then (/liveness 0.8-1.3 s once in most rooms of 30). So it
-    waits while ``busy()`` (app.state.animating: a page shown plays or was used) and a
-    moment when the loop runs on time, ``RELEASE_WAIT_S`` at most."""
-    if busy is not None:
-        _trim["busy"] = busy
-    if _trim["pending"]:
-        return
-    _trim["pending"] = True
-    _trim["since"] = time.monotonic()
-    _later(delay)
-
-
-def _later(delay):
-    from tornado.ioloop import IOLoop
-    due = time.monotonic() + delay
-    IOLoop.current().call_later(delay, lambda: _release_when_quiet(due))
-
-
-def _release_when_quiet(due):
-    busy = _trim["busy"]
-    waited = time.monotonic() - _trim["since"]
-    late = time.monotonic() - due > LATE_S
-    if waited < RELEASE_WAIT_S and (late or (busy is not None and busy())):
-        _later(0.5)
-        return
-    _release()
-
-
-def release_pending():
-    """True while a release is scheduled (pages were closed and their memory is not back yet)."""
-    return _trim["pending"]
-
-
-def _release():
-    _trim["pending"] = False
-    gc.collect()
-    try:
-        ctypes.CDLL(None).malloc_trim(0)
-    except (OSError, AttributeError):  # not glibc: the memory stays with the process
-        pass
+"""The explorer's page: a VanillaTemplate (header, sidebar of controls, responsive
+main area) built from an Explorer's parameters, player and figures (app.session
+never imports this module).
+
+Main area, top to bottom: the player's bar (app.player: the browser plays the
+run), the density, pressure and velocity profiles and the gauge histories (two per
+row from ~900 px, so all four fit a 1280x720 projector; one column on a phone), the
+p-u plane and the side-by-side twin, then tabs for the readouts, the x-t diagram,
+Compare and Study.
+
+Built cheaply, because a class opens the page in the same minute: the sidebar's
+controls are one component (app.controls), the playback bar another (app.player),
+and what is not in view is built when first shown: the x-t diagram, Compare and
+Study when their tab is first opened, the twin when switched on (app.views).
+"""
+
+import panel as pn
+
+from .player import ReadoutsView
+from .sidebar import SIDEBAR_WIDTH, controls
+from .views import cell
+
+SYSTEM_FONT = "system-ui, -apple-system, 'Segoe UI', Roboto, 'Helvetica Neue', Arial, sans-serif"
+
+#: the system's font for the page and the plots (the template's is Lato, from Google);
+#: the header's items (the light/dark switch) at its right end;
+#: below 760 px (phones) one column, the main area first (the playback bar and
+#: the plots on the first screen; the sidebar's ~1,140 px of controls came first
+#: and the plots only after them), and the page scrolls as one (the template
+#: gives the sidebar and the main area a scroll region each, one screen high: on
+#: a phone the sidebar's controls were cut off below the first screen)
+PAGE_CSS = f"""
+:root {{ --bokeh-base-font: {SYSTEM_FONT}; }}
+body, #header .title {{ font-family: {SYSTEM_FONT}; }}
+#header-items {{ margin-left: auto; width: auto; flex: 0 0 auto; padding-left: 10px; }}
+@media (max-width: 760px) {{
+  body, #container {{ height: auto; overflow-y: auto; }}
+  #content {{ flex-direction: column; height: auto; overflow: visible; }}
+  #sidebar {{ min-width: 100%; max-width: 100%; box-sizing: border-box; height: auto; overflow-y: visible; }}
+  #main {{ width: 100%; min-width: 0; box-sizing: border-box; height: auto; overflow-y: visible; order: -1; }}
+  #header .title {{ font-size: 17px; white-space: nowrap; overflow: hidden; text-overflow: ellipsis;
+                   min-width: 0; flex: 1 1 auto; }}
+}}
+"""
+
+
+#: NO_BUSY: the template's busy indicator follows Panel's process-wide ``state.busy``,
+#: which any session's browser event flips: every visitor's spinner turned with
+#: anyone's slider, each flip was a message to every open page, and a pooled page
+#: (app.pool) queued 4 callbacks per visitor until it was handed out. The status
+#: line says what runs; the template gets no busy indicator.
+
+#: an inline checkbox group wraps its boxes (the six case names are 690 px wide in one line)
+WRAP_CSS = ":host .bk-input-group { flex-wrap: wrap; }"
+
+
+#: the light/dark switch: the same page (every setting is in its address) loaded again
+#: with Panel's ``theme`` key flipped; a dark page dims a projector's room
+THEME_JS = """
+const url = new URL(window.location.href);
+url.searchParams.set('theme', url.searchParams.get('theme') === 'dark' ? 'default' : 'dark');
+window.location.href = url.toString();
+"""
+
+
+def theme_switch():
+    """The header's light/dark button: it names the theme it switches to."""
+    dark = pn.config.theme == "dark"
+    switch = pn.widgets.Button(name="☀ light" if dark else "☾ dark", width=80, button_type="light",
+                               description="the page in light colours" if dark else
+                               "the page in dark colours (projectors)", css_classes=["sph1d-theme"],
+                               margin=(0, 10))
+    switch.js_on_click(code=THEME_JS)
+    return switch
+
+
+def build_page(explorer):
+    """The page of one session's Explorer."""
+    live = explorer.live
+    figs = live.figures
+    template = pn.template.VanillaTemplate(
+        title="sph1d · shock waves in layered materials", sidebar_width=SIDEBAR_WIDTH,
+        header_background="#1f3a5f", raw_css=[PAGE_CSS],
+        busy_indicator=None)  # Panel's is process-wide (see NO_BUSY)
+    template.header.append(theme_switch())
+    grid = pn.FlexBox(*(cell(figs[q]) for q in ("rho", "p", "u")), cell(live.gauge_figure), flex_wrap="wrap",
+                      sizing_mode="stretch_width", css_classes=["sph1d-profiles"])
+    extra = pn.FlexBox(cell(live.pu_figure), live.twin_pane, flex_wrap="wrap", sizing_mode="stretch_width")
+    template.main.append(pn.Column(explorer.player, *_notices(explorer), grid, extra,
+                                   _tabs(explorer), sizing_mode="stretch_width"))
+    template.sidebar.append(controls(explorer))
+    return template
+
+
+def _tabs(explorer):
+    """Readouts, x-t diagram, Compare and Study; all but the first are built when opened."""
+    live = explorer.live
+    pick = pn.widgets.CheckBoxGroup.from_param(explorer.param.compare_cases, inline=True,
+                                               sizing_mode="stretch_width", stylesheets=[WRAP_CSS])
+    go = pn.widgets.Button(name="compare", button_type="primary", width=120)
+    go.on_click(explorer.run_compare)
+    compare_block = pn.Column(
+        pn.pane.Markdown("Gauge histories of several configurations, computed in the background "
+                         "(the paper's Figs. 6-8 by default)."),
+        pick, pn.Row(go, pn.pane.Str(explorer.param.compare_status)), *live.compare_panes,
+        sizing_mode="stretch_width")
+    readouts = ReadoutsView(html=explorer.readouts, sizing_mode="stretch_width",
+                            css_classes=["sph1d-readouts-pane"])
+    study = pn.Column(sizing_mode="stretch_width")
+    tabs = pn.Tabs(("Wave readouts", readouts), ("x-t diagram", live.xt.pane), ("Compare", compare_block),
+                   ("Study", study), sizing_mode="stretch_width", css_classes=["sph1d-tabs"])
+    build = {1: live.xt.open, 2: live.ensure_compare,
+             3: lambda: study.objects or study.append(explorer.study.panel())}
+    tabs.param.watch(lambda e: build.get(e.new, lambda: None)(), "active")
+    explorer.study.tabs = tabs  # a clicked map cell switches back to the first tab
+    return tabs
+
+
+def _notices(explorer):
+    """The material colour key, the reference's errors, the warning and the lesson caption."""
+    legend = pn.Row(pn.pane.HTML(explorer.param.legend, margin=(0, 10)),
+                    pn.pane.Str(explorer.param.reference_text, css_classes=["sph1d-reference"]),
+                    sizing_mode="stretch_width")
+    alert = pn.pane.Alert(explorer.param.message, alert_type="warning", sizing_mode="stretch_width",
+                          visible=pn.bind(bool, explorer.param.message), css_classes=["sph1d-message"])
+    lesson = pn.pane.Markdown(explorer.param.lesson_caption, sizing_mode="stretch_width",
+                              visible=pn.bind(bool, explorer.param.lesson_caption),
+                              css_classes=["sph1d-lesson-main"], styles={"font-size": "13px"})
+    return alert, lesson, legend

@@ -14,8 +14,10 @@ a plateau is a cluster on a match point, a shock a line of points between
 two states.
 
 Built once per page with Bokeh directly (a few ms); a new configuration
-rewrites the line and point sources, a frame moves nothing here but the
-particles, whose source is the profiles' own.
+rewrites the line and point sources (only when its loci differ: a change of
+alpha_rho sends nothing), a frame moves nothing here but the particles, whose
+source is the profiles' own. The cloud, the match points and their labels are on
+the overlay layer (app.figures.LIVE), the points above the cloud.
 """
 
 import numpy as np
@@ -23,6 +25,8 @@ from bokeh.models import ColumnDataSource, HoverTool, LabelSet, MultiLine, Scatt
 from bokeh.plotting import figure
 
 from solver.waves import crossings, locus
+
+from .figures import LIVE
 
 N_POINTS = 120
 
@@ -77,12 +81,12 @@ def pu_figure(particles, height=360):
     fig.add_glyph(lines, MultiLine(xs="xs", ys="ys", line_color={"field": "color"}, line_dash={"field": "dash"},
                                    line_width=1.6, line_alpha=0.85))
     cloud = fig.add_glyph(particles, Scatter(x="u", y="p", fill_color={"field": "color"}, size=4, fill_alpha=0.8,
-                                             line_color=None))
+                                             line_color=None), level=LIVE)
     points = ColumnDataSource({"u": [], "p": [], "label": [], "name": [], "reflected": []})
     match = fig.add_glyph(points, Scatter(x="u", y="p", size=11, fill_color="white", line_color="black",
-                                          line_width=2, marker="circle"))
+                                          line_width=2, marker="circle"), level=LIVE)
     fig.add_layout(LabelSet(x="u", y="p", text="label", source=points, x_offset=7, y_offset=4,
-                            text_font_size="12px", text_font_style="bold"))
+                            text_font_size="12px", text_font_style="bold", level=LIVE))
     fig.add_tools(HoverTool(renderers=[cloud], tooltips=[("particle", "@i"), ("layer", "@layer"),
                                                          ("u", "@u{0.0000}"), ("p", "@p{0.0000}")]))
     fig.add_tools(HoverTool(renderers=[match], tooltips=[("", "@label: @name"), ("u*", "@u{0.0000}"),
@@ -91,8 +95,26 @@ def pu_figure(particles, height=360):
 
 
 def show_config(fig, lines, points, config, colors, labels, ranges):
-    """Write one configuration's loci and match points, and the axes that hold them."""
-    lines.data = loci_columns(config, colors, labels, ranges)
-    points.data = match_columns(config)
+    """Write one configuration's loci and match points, and the axes that hold them
+    (only what differs from what the page holds)."""
+    new_lines, new_points = loci_columns(config, colors, labels, ranges), match_columns(config)
+    if not _same(lines.data, new_lines):
+        lines.data = new_lines
+    if not _same(points.data, new_points):
+        points.data = new_points
     fig.y_range.start, fig.y_range.end = ranges["p"]
     fig.x_range.start, fig.x_range.end = ranges["u"]
+
+
+def _same(a, b):
+    """Two data dicts hold the same columns and values."""
+    if a.keys() != b.keys():
+        return False
+    for k in a:
+        x, y = a[k], b[k]
+        if len(x) != len(y):
+            return False
+        for u, v in zip(x, y):
+            if not np.array_equal(np.asarray(u), np.asarray(v)):
+                return False
+    return True

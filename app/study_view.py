@@ -1,10 +1,14 @@
 """The Study tab: a map of one metric over two axes of the explorer's current case.
 
-The study runs on dask (solver.study) in the session's own worker thread,
-point by point, so the map fills in as results arrive; hovering a cell shows
-its values, clicking it loads that configuration into the explorer. One
-dask client serves the whole server process: a threaded LocalCluster, or the
-scheduler named by the environment variable SPH1D_SCHEDULER.
+The study runs point by point in the session's own worker thread, so the map
+fills in as results arrive; hovering a cell shows its values, clicking it loads
+that configuration into the explorer. Where the points compute:
+- on this server's cores by default, each point a Study-class job at the process's
+  gate (app.serving.compute): it waits behind every interactive run and takes its
+  turn with other visitors' Studies, so one Study cannot hold the cores a class
+  needs, and the tab says when it waits;
+- on the dask scheduler named by the environment variable SPH1D_SCHEDULER
+  (solver.study.run_study), whose workers are other machines' cores.
 """
 
 import logging
@@ -22,7 +26,8 @@ from solver import ConfigError
 from solver.study import Axis, Study
 from solver.study.measure import STATUS_NAMES
 
-from .runner import Runner, StudyRecord
+from .records import StudyRecord
+from .serving.compute import GATE, Runner
 
 log = logging.getLogger(__name__)
 
@@ -40,19 +45,18 @@ _client = None
 
 
 def shared_client():
-    """The server process's dask client, made on first use."""
+    """The server process's client of the dask scheduler SPH1D_SCHEDULER names, made on first use."""
     global _client
     with _client_lock:
         if _client is None:
-            from dask.distributed import Client, LocalCluster
-            address = os.environ.get("SPH1D_SCHEDULER")
-            if address:
-                _client = Client(address, timeout="10s")
-            else:
-                cluster = LocalCluster(processes=False, n_workers=1, threads_per_worker=os.cpu_count() or 1,
-                                       dashboard_address=None, silence_logs=logging.ERROR)
-                _client = Client(cluster)
+            from dask.distributed import Client
+            _client = Client(os.environ["SPH1D_SCHEDULER"], timeout="10s")
         return _client
+
+
+def client_factory():
+    """The dask client to run a Study on, or None: the server's own gate."""
+    return shared_client if os.environ.get("SPH1D_SCHEDULER") else None
 
 
 class StudyView(param.Parameterized):
@@ -145,7 +149,8 @@ class StudyView(param.Parameterized):
         self._coords = (xs, ys)
         self._values, self._seen = {}, 0
         self.gauge_names = study.base.gauge_names
-        self.job = self.runner.submit(StudyRecord(study, shared_client))
+        self.job = self.runner.submit(StudyRecord(study, client_factory()))
+        self.job.follow(self._wake)
         dx = np.diff(xs).min() if xs.size > 1 else 1.0
         dy = np.diff(ys).min() if ys.size > 1 else 1.0
         X, Y = np.meshgrid(xs, ys)  # row-major over (y, x): flat index i = iy * nx + ix
@@ -205,8 +210,14 @@ class StudyView(param.Parameterized):
         if self._values:
             self._redraw()
 
+    def _wake(self, job):
+        """From the study's worker: new results; the map is updated on the session's loop."""
+        doc = getattr(self.explorer, "_doc", None)
+        if job is self.job and doc is not None and doc.session_context is not None:
+            doc.add_next_tick_callback(self.tick)
+
     def tick(self):
-        """From the session's periodic callback: move new results onto the map."""
+        """On the session's loop: move new results onto the map (tests call it directly)."""
         job = self.job
         if job is None:
             return
@@ -228,8 +239,12 @@ class StudyView(param.Parameterized):
             else:
                 self.status = f"{job.total} points done" + (f", {bad} unstable (grey)" if bad else "") + \
                     "; click a cell to load it into the explorer"
-        elif new:
-            self.status = f"running: {len(self._values)} of {job.total} points"
+        elif new or job.waiting:
+            wait = ""
+            if job.waiting and not job.finished:
+                computing, interactive, _ = GATE.state()
+                wait = f"; waiting for a core: {interactive} interactive run{'s' if interactive != 1 else ''} go first"
+            self.status = f"running: {len(self._values)} of {job.total} points" + wait
 
     # ----- click a cell ------------------------------------------------------------
     def _on_tap(self, attr, old, new):

@@ -66,11 +66,12 @@ def _reference_for(config, cells, at):
     return _REFERENCES[key]
 
 
-def measure(config, metrics, at, reference_cells=0):
+def measure(config, metrics, at, reference_cells=0, should_stop=None):
     """Run ``config`` and return (status, message, values, compute seconds).
 
     ``values`` maps each metric to a float or a per-gauge / per-interface list;
-    an unstable run gives status UNSTABLE and the solver's explanation."""
+    an unstable run gives status UNSTABLE and the solver's explanation.
+    ``should_stop``: passed to simulate(); a run it stops gives NOT_RUN."""
     t0 = time.perf_counter()
     try:
         frames = []
@@ -79,11 +80,13 @@ def measure(config, metrics, at, reference_cells=0):
             if not frames or abs(frame.t - at) < abs(frames[0].t - at):
                 frames[:] = [frame]
 
-        result = simulate(config, on_frame=keep, keep_frames=False)
+        result = simulate(config, on_frame=keep, keep_frames=False, should_stop=should_stop)
     except SimulationError as e:
         return UNSTABLE, str(e), {}, time.perf_counter() - t0
     except (ConfigError, ValueError, FloatingPointError) as e:
         return FAILED, f"{type(e).__name__}: {e}", {}, time.perf_counter() - t0
+    if result.cancelled:
+        return NOT_RUN, "stopped", {}, time.perf_counter() - t0
     frame = frames[0] if frames else result.final
     out = {}
     per_gauge = [gauge_measures(result.t, result.gauges[:, k]) for k in range(result.gauges.shape[1])]

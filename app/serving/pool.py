@@ -57,7 +57,7 @@ import os
 import time
 import weakref
 
-from app import page, snapshot
+from . import memory, snapshot
 
 # under Bokeh's server logger, so that the lines go where `panel serve --log-level`
 # sends the server's own (the log the load tests read the pool's state from)
@@ -67,7 +67,7 @@ APP_URL = "/explorer"
 QUERY_KEY = "_sph1d_take_query"  # a pooled document's function that applies a visitor's URL query
 POOLED_ID = "sph1d-pooled-page"  # the session id a pooled document is built with
 IDLE_S = 3.0
-LATE_S = page.LATE_S  # a fill callback this late means the loop still has work queued
+LATE_S = memory.LATE_S  # a fill callback this late means the loop still has work queued
 GAP_S = 0.3  # between two builds: the loop runs everything else at full speed meanwhile
 
 
@@ -163,9 +163,8 @@ class PagePool:
         if quiet < IDLE_S:
             self.schedule(IDLE_S - quiet + 0.05)
             return
-        if now - self._due > LATE_S or self._closed_pages_pending() or self._pages_animating():
-            # the loop still serves the last visitors, closed pages are not freed yet,
-            # or a visitor watches a run play: a build now would freeze it
+        if now - self._due > LATE_S or self._closed_pages_pending():
+            # the loop still serves the last visitors, or closed pages are not freed yet
             self.schedule(0.5)
             return
         try:
@@ -181,13 +180,8 @@ class PagePool:
                  len(self.docs), self.size, self.built, self.served)
         self.schedule(GAP_S)
 
-    @staticmethod
-    def _pages_animating():
-        from app.state import animating
-        return animating()
-
     def _closed_pages_pending(self):
-        from app.page import release_pending
+        from .memory import release_pending
         sessions = getattr(self.context, "_sessions", {})
         return release_pending() or any(s.connection_count == 0 for s in sessions.values())
 

@@ -35,7 +35,7 @@ import time
 from pathlib import Path
 
 from . import pool
-from .devserver import await_liveness, free_port, serve_args, start_server, stop_server
+from .server import await_liveness, free_port, serve_args, start_server, stop_server
 
 COOKIE = "sph1d_replica"
 

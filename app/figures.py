@@ -1,17 +1,22 @@
 """Pure functions from solver configs and frames to the explorer's Bokeh figures.
 
-No session state here. The figures are built once per page with Bokeh directly
-and then only their data sources are written: HoloViews built the same figures
-in 0.20 s each, Bokeh in 0.017 s, and a data assignment costs ~2 ms (measured,
-benchmarks/page_build.py). Every glyph is one model: the browser makes the
-selection and hover looks itself, so a page carries a third of the models.
+No session state here. The live figures are plain Bokeh, built once per page:
+the browser's player (app.player) writes their data sources every frame, which
+HoloViews' re-render per update could not keep up with (0.20 s per figure against
+0.017 s with Bokeh, benchmarks/page_build.py). What moves with the playhead (the
+particles, the interfaces, the reference profile, the playhead line) is drawn on
+Bokeh's overlay layer (``LIVE``): a frame then repaints that layer only, not the
+axes, grids and labels of the figure under it (a data change on the glyph layer
+repaints the whole figure: 24-31 frames per second in this machine's chromium
+against ~57; Bokeh's PlotView paints "overlay" renderers on a canvas of their own).
+Every glyph is one model: the browser makes the selection and hover looks itself.
 Axes: the three profile figures share one x range (linked), each quantity
 has a fixed range per configuration (``axis_ranges``) so the axes stay still.
 """
 
 import numpy as np
 from bokeh.models import (ColorBar, ColumnDataSource, HoverTool, Legend, LegendItem, Line, LinearColorMapper,
-                          Range1d, Scatter, Segment, Span)
+                          Range1d, Scatter, Span)
 from bokeh.palettes import RdBu11
 from bokeh.plotting import figure
 
@@ -51,27 +56,24 @@ def axis_ranges(config):
             "t": (0.0, config.t_end)}
 
 
+#: the Bokeh level of what the playhead moves: its own canvas layer (see the docstring)
+LIVE = "overlay"
+
+
 def profile_columns(frame, labels, colors, layers):
     """The per-particle columns of a profile figure's data source (also read by the
-    p-u plane: ``i`` and ``layer`` say which particle a point is, in which body)."""
+    p-u plane: ``i`` and ``layer`` say which particle a point is, in which body), as
+    the player writes them (app/player.js)."""
     labels = np.asarray(labels)
-    return {"x": frame.x, "rho": frame.rho, "p": frame.p, "u": frame.u, "h": frame.h,
+    return {"x": frame.x, "rho": frame.rho, "p": frame.p, "u": frame.u,
             "material": labels, "color": np.array([colors[m] for m in labels]),
-            "i": np.arange(frame.x.size), "layer": np.asarray(layers)}
-
-
-def interface_segments(frame, counts):
-    """Vertical segments at the current interfaces, midway between the last
-    particle of one body and the first of the next; tall enough for any axis."""
-    ends = np.cumsum(counts)[:-1]
-    x = np.array([0.5 * (frame.x[k - 1] + frame.x[k]) for k in ends])
-    return {"x0": x, "x1": x, "y0": np.full(x.size, -1e6), "y1": np.full(x.size, 1e6)}
+            "i": np.arange(frame.x.size, dtype=np.int32), "layer": np.asarray(layers)}
 
 
 def empty_columns():
     return {"x": np.zeros(0), "rho": np.zeros(0), "p": np.zeros(0), "u": np.zeros(0),
-            "h": np.zeros(0), "material": np.zeros(0, dtype=str), "color": np.zeros(0, dtype=str),
-            "i": np.zeros(0, dtype=int), "layer": np.zeros(0, dtype=str)}
+            "material": np.zeros(0, dtype=str), "color": np.zeros(0, dtype=str),
+            "i": np.zeros(0, dtype=np.int32), "layer": np.zeros(0, dtype=str)}
 
 
 def _figure(title, x_range, y_range, x_label, y_label, height, tools=TOOLS, **kw):
@@ -84,51 +86,65 @@ def _figure(title, x_range, y_range, x_label, y_label, height, tools=TOOLS, **kw
                   output_backend="canvas", **kw)
 
 
-def _line(fig, source, x, y, **visuals):
+def _line(fig, source, x, y, level="glyph", **visuals):
     """A line on ``source``: one glyph model (the selection looks are made in the browser)."""
-    return fig.add_glyph(source, Line(x=x, y=y, **visuals))
+    return fig.add_glyph(source, Line(x=x, y=y, **visuals), level=level)
 
 
-def profile_figure(quantity, ranges, particles, interfaces, ref_profile, x_range=None, height=245):
+def profile_figure(quantity, ranges, particles, n_interfaces, ref_profile, x_range=None, height=245):
     """One quantity against x: the particles coloured by material (their ``color``
-    column), the interfaces as dashed segments, the reference as a black line.
-    Returns (figure, reference renderer)."""
+    column), the interfaces as dashed vertical lines (Spans, which the player moves),
+    the reference as a black line. Returns (figure, reference renderer, interface spans).
+
+    The particles and the spans are on the overlay layer (``LIVE``); the reference line
+    is not: Bokeh clips glyphs to the plot's frame only below that layer (markers
+    outside the frame are masked, a line is not), and zoomed in it would cross the axes.
+    With the reference shown, a frame repaints the whole figure."""
     label = QUANTITIES[quantity]
     fig = _figure(label, x_range or Range1d(*ranges["x"]), Range1d(*ranges[quantity]), X_LABEL, label, height)
-    points = fig.add_glyph(particles, Scatter(x="x", y=quantity, size=3.5, fill_color={"field": "color"},
-                                              line_color=None))
-    fig.add_glyph(interfaces, Segment(x0="x0", y0="y0", x1="x1", y1="y1", line_color="#555555",
-                                      line_dash="dashed", line_width=1))
+    spans = [Span(location=None, dimension="height", line_color="#555555", line_dash="dashed", line_width=1,
+                  level=LIVE) for _ in range(n_interfaces)]
+    for span in spans:
+        fig.add_layout(span)
     ref = _line(fig, ref_profile, "x", "ref_" + quantity, line_color="black", line_width=1.2, line_alpha=0.8)
+    points = fig.add_glyph(particles, Scatter(x="x", y=quantity, size=3.5, fill_color={"field": "color"},
+                                              line_color=None), level=LIVE)
     fig.add_layout(Legend(items=[LegendItem(label="reference", renderers=[ref])], location="top_right"))
-    others = [d for d in ("rho", "p", "u", "h") if d != quantity]
+    others = [d for d in ("rho", "p", "u") if d != quantity]
     fig.add_tools(HoverTool(renderers=[points], tooltips=[
         ("x", "@x{0.0000}"), (quantity, f"@{quantity}{{0.0000}}"), ("material", "@material"),
         *[(d, f"@{d}{{0.0000}}") for d in others]]))
-    return fig, ref
+    return fig, ref, spans
+
+
+def interface_positions(frame, counts):
+    """x of each body interface in ``frame``: midway between the last particle of one
+    body and the first of the next (the player computes the same in the page)."""
+    ends = np.cumsum(counts)[:-1]
+    return np.array([0.5 * (frame.x[k - 1] + frame.x[k]) for k in ends])
 
 
 def gauge_figure(names, ranges, ref_gauges, height=245):
-    """Velocity histories u(t) at the Lagrangian gauges (one source per gauge, so a
-    run's new rows are streamed), the reference's dashed, and the playhead.
-    Returns (figure, {gauge: source}, reference renderers, playhead)."""
+    """Velocity histories u(t) at the Lagrangian gauges (one source, a column per
+    gauge, which the player fills as a run's chunks arrive), the reference's dashed,
+    and the playhead. Returns (figure, source, reference renderers, playhead)."""
     fig = _figure("gauge velocities u(t)", Range1d(*ranges["t"]), Range1d(*ranges["u"]), "t", "u", height)
-    sources, items, refs = {}, [], []
+    source = ColumnDataSource({"t": np.zeros(0), **{g: np.zeros(0) for g in names}})
+    items, refs = [], []
     for k, g in enumerate(names):
-        sources[g] = ColumnDataSource({"t": np.zeros(0), g: np.zeros(0)})
-        r = _line(fig, sources[g], "t", g, line_color=PALETTE[k % len(PALETTE)], line_width=2)
+        r = _line(fig, source, "t", g, line_color=PALETTE[k % len(PALETTE)], line_width=2)
         items.append(LegendItem(label=f"gauge {g}", renderers=[r]))
     for k, g in enumerate(names):
         r = _line(fig, ref_gauges, "t", "ref_" + g, line_color=PALETTE[k % len(PALETTE)], line_width=1.2,
                   line_dash="dashed")
         refs.append(r)
         items.append(LegendItem(label=f"reference {g}", renderers=[r]))
-    playhead = Span(location=0.0, dimension="height", line_color="#999999", line_width=1)
+    playhead = Span(location=0.0, dimension="height", line_color="#999999", line_width=1, level=LIVE)
     fig.add_layout(playhead)
     fig.add_layout(Legend(items=items, location="top_left"))
     fig.add_tools(HoverTool(tooltips=[("t", "$x{0.0000}"), ("u", "$y{0.0000}")],
                             renderers=[it.renderers[0] for it in items[:len(names)]]))
-    return fig, sources, refs, playhead
+    return fig, source, refs, playhead
 
 
 def xt_columns(frames, counts, max_points=40_000):

@@ -1,0 +1,223 @@
+"""A session's runs and their way to its page: which record each role shows, and
+the messages that carry it to the browser's player.
+
+Roles: ``main`` (the run of the controls), ``twin`` (side by side: the same run
+with the new term switched the other way) and ``ref`` (the Godunov reference).
+``show(role, key, make)`` takes the store's record of ``key`` (app.serving.store:
+one computation per distinct run in the process) or submits a new one to the
+role's runner (app.serving.compute). The page goes on showing the record it has
+until the new one has its first chunk (a stored run has all of them): a slider
+dragged over five values shows each run that completes, newest last, and a run
+still computing plays as far as it has arrived.
+
+Delivery is event-driven, not a periodic tick: a record's worker calls
+``_wake`` after each chunk, which schedules one ``flush`` on the session's event
+loop; ``flush`` sends what the page lacks, a message per role. With no browser
+attached (tests, a page built ahead of its visitor) nothing is sent, and the
+page's hello (app.player) asks for what it has not got.
+"""
+
+import logging
+import threading
+import time
+
+from .serving.compute import GATE, Runner
+from .serving.store import STORE
+
+log = logging.getLogger(__name__)
+ROLES = ("main", "twin", "ref")
+#: a new run not on the page this long after it was asked for: say why in the status line
+QUIET_MS = 60
+
+
+class _Role:
+    __slots__ = ("name", "runner", "key", "shown", "next", "sent", "done_sent", "mine")
+
+    def __init__(self, name, runner):
+        self.name, self.runner = name, runner
+        self.key = self.shown = self.next = None
+        self.sent, self.done_sent = 0, False
+        self.mine = set()  # ids of the records this session computed itself
+
+
+class RunControl:
+    """The runs of one session. ``meta(role, record)`` -> the page's description of a
+    record's run; ``done(role, record)`` -> the "done" message's fields, called once
+    per record as it is first sent finished; ``player``: its ``send`` and ``ready``."""
+
+    def __init__(self, player, doc, meta, done, page_left=lambda: False, store=STORE, gate=GATE):
+        self.player, self.doc, self.store = player, doc, store
+        self._meta, self._done, self._page_left = meta, done, page_left
+        self.roles = {r: _Role(r, Runner(f"sph1d-{r}", gate=gate, stop_also=page_left)) for r in ROLES}
+        self._lock = threading.Lock()
+        self._scheduled = False
+        self.closed = False
+        self.gate = gate
+
+    # ----- what each role shows -------------------------------------------------------
+    def record(self, role):
+        """The record the page shows for ``role`` (or will, once it has frames)."""
+        r = self.roles[role]
+        return r.next or r.shown
+
+    def shown(self, role):
+        return self.roles[role].shown
+
+    def own(self, role):
+        """True if the record ``role`` shows was computed by this session (not shared)."""
+        r = self.roles[role]
+        return r.shown is not None and r.shown.run_id in r.mine
+
+    def show(self, role, key, make, live=False):
+        """Show the run of ``key`` for ``role``: the store's, or ``make()`` submitted now.
+        ``live``: a value of a slider still being dragged (the run in progress finishes)."""
+        r = self.roles[role]
+        if self.closed or key == r.key:
+            return self.record(role)
+        r.key = key
+        rec = self.store.get(key)
+        if rec is None:
+            fresh = make()
+            r.runner.submit(fresh, replace_running=not live)
+            r.mine = {fresh.run_id}
+            rec = self.store.start(key, fresh)
+            if rec is not fresh:  # another session started it meanwhile: follow that one
+                fresh.cancel(self.gate)
+        else:
+            r.runner.cancel()  # this session's own run of an older key is not needed
+        self._switch_later(r, rec)
+        return rec
+
+    def hide(self, role):
+        """Stop showing ``role`` (its run is cancelled if it is this session's alone)."""
+        r = self.roles[role]
+        r.runner.cancel()
+        for rec in (r.shown, r.next):
+            if rec is not None:
+                rec.unfollow(self._wake)
+        had = r.shown is not None
+        r.key = r.shown = r.next = None
+        if had:
+            self.player.send({"kind": "clear", "role": role})
+
+    def _switch_later(self, r, rec):
+        if r.next is not None and r.next is not rec:
+            r.next.unfollow(self._wake)
+        r.next = rec
+        rec.follow(self._wake)
+        if rec.chunks or rec.finished:
+            self.flush()
+        elif self.doc is not None and self.player.ready:
+            self.doc.add_timeout_callback(lambda: self._say_waiting(r, rec), QUIET_MS)
+
+    def _say_waiting(self, r, rec):
+        if r.next is not rec or rec.chunks or rec.finished or r.name != "main":
+            return
+        ahead = self.gate.ahead_of(rec.ticket)
+        text = (f"run {rec.run_id} waits for a free core: {ahead} run{'s' if ahead != 1 else ''} ahead"
+                if ahead else f"computing run {rec.run_id}...")
+        self.player.send({"kind": "status", "role": r.name, "text": text})
+
+    # ----- delivery -----------------------------------------------------------------------
+    def _wake(self, record):
+        """From a record's worker: a chunk or the end. One flush is scheduled on the loop."""
+        if self.closed or self.doc is None or not self.player.ready:
+            return
+        with self._lock:
+            if self._scheduled:
+                return
+            self._scheduled = True
+        try:
+            self.doc.add_next_tick_callback(self._flush_scheduled)
+        except Exception:  # the session's document is gone: nothing to show it to
+            with self._lock:
+                self._scheduled = False
+
+    def _flush_scheduled(self):
+        with self._lock:
+            self._scheduled = False
+        self.flush()
+
+    def flush(self):
+        """Send the page what it lacks of each role's record (on the session's loop)."""
+        if self.closed:
+            return
+        for r in self.roles.values():
+            try:
+                self._flush_role(r)
+            except Exception:  # a display bug must not stop the other roles or the session
+                log.exception("sending the %s run failed", r.name)
+
+    def _flush_role(self, r):
+        nxt = r.next
+        if nxt is not None and (nxt.chunks or nxt.finished):
+            if nxt.status == "cancelled" and not nxt.chunks:
+                r.next = None  # superseded before it computed anything
+                return
+            if r.shown is not None and r.shown is not nxt:
+                r.shown.unfollow(self._wake)
+            r.shown, r.next, r.sent, r.done_sent = nxt, None, 0, False
+            msg = {"kind": "run", "role": r.name, "run": nxt.run_id, "meta": self._meta(r.name, nxt)}
+        elif r.shown is not None and (len(r.shown.chunks) > r.sent or (r.shown.finished and not r.done_sent)):
+            msg = {"kind": "chunk", "role": r.name, "run": r.shown.run_id}
+        else:
+            return
+        rec = r.shown
+        chunks = list(rec.chunks)  # the worker may append meanwhile: what is sent is counted
+        finished = rec.finished
+        msg["chunks"] = chunks[r.sent:]
+        r.sent = len(chunks)
+        if finished and not r.done_sent and r.sent == len(rec.chunks):
+            r.done_sent = True
+            msg["done"] = self._done(r.name, rec)
+        self.player.send(msg)
+
+    def messages(self, role):
+        """What a page without this role's run needs to show it whole (``Player.initial``)."""
+        r = self.roles[role]
+        rec = r.shown if r.next is None else r.next
+        if rec is None or not rec.finished:
+            return []
+        r.shown, r.next, r.sent, r.done_sent = rec, None, len(rec.chunks), True
+        return [{"kind": "run", "role": role, "run": rec.run_id, "meta": self._meta(role, rec),
+                 "chunks": [whole(rec)], "done": self._done(role, rec)}]
+
+    def hello(self, have):
+        """The page says which run of each role it has: it gets the rest of those, or all of
+        the ones it lacks."""
+        for name, r in self.roles.items():
+            if r.next is None and r.shown is not None and have.get(name) != r.shown.run_id:
+                r.next = r.shown  # sent again from its first chunk
+            elif r.shown is not None and have.get(name) == r.shown.run_id:
+                pass  # it came with the page (Player.initial); the rest follows
+        self.flush()
+
+    def wait(self, timeout=30.0):
+        """Wait until every role's record has finished and been sent (tests, benchmarks)."""
+        end = time.perf_counter() + timeout
+        while time.perf_counter() < end:
+            self.flush()
+            pending = [r for r in self.roles.values() if r.next is not None or
+                       (r.shown is not None and not (r.shown.finished and r.done_sent))]
+            if not pending:
+                return True
+            time.sleep(0.005)
+        return False
+
+    def close(self):
+        self.closed = True
+        for r in self.roles.values():
+            r.runner.close()
+            for rec in (r.shown, r.next):
+                if rec is not None:
+                    rec.unfollow(self._wake)
+
+
+def whole(record):
+    """A finished record as one chunk, made once per record (every page that opens with
+    it gets the same object)."""
+    chunk = getattr(record, "_whole", None)
+    if chunk is None:
+        chunk = record.chunks[0] if len(record.chunks) == 1 else record.whole()
+        record._whole = chunk
+    return chunk

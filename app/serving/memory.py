@@ -1,0 +1,109 @@
+"""The server process's memory: a cheap cyclic GC, and closed pages' memory given back.
+
+A page is ~100,000 Python objects. With Python's default GC thresholds the
+collector scans the whole heap (every open page) every few pages; here it runs
+less often, and the full collection runs when pages are closed, where the
+garbage is, at a quiet moment of the event loop (``release_memory_soon``).
+"""
+
+import ctypes
+import gc
+import time
+
+GC_THRESHOLDS = (20000, 10, 5000)  # young, middle, oldest (tune_gc)
+
+
+def tune_gc():
+    """Once, after warm-up: make the cyclic GC cheap for a process that builds pages.
+
+    A page is ~100,000 Python objects; with the default thresholds the GC scans
+    the whole heap (every open page) again every few pages, which made a crowd's
+    pages several times slower (100 visitors over 60 s: median 5.0 s with the
+    default, 1.0 s with these). The start-up objects are frozen out of its scans,
+    it runs less often, and the full collection runs when pages are closed
+    (``release_memory_soon``), where the garbage is. The middle generation is collected
+    after 10 young collections rather than 50 (with the oldest after 5,000 of those, as
+    often as before): it holds what survived since its last collection, up to ~1M
+    objects of new pages, and one collection of it held the loop for 470-480 ms while
+    50 pages were built; now 7 of at most 120-127 ms, 690-760 ms in all, where the one
+    was ~680 ms of the same work (in-process, 50 pages kept, 2026-12-18)."""
+    gc.freeze()
+    gc.set_threshold(*GC_THRESHOLDS)
+    defer_panels_collection()
+
+
+def defer_panels_collection():
+    """Panel runs its own full collection 5 s after a document is destroyed (debounced,
+    ``panel.io.document._garbage_collect``, Panel 1.9 and 1.10), and the explorer's
+    pages then ran ours too: two scans of the whole process, ~1 s each with the pools
+    full, one after the other. Panel's now asks for ours (``release_memory_soon``: one
+    collection, when no page plays, and the memory given back to the OS)."""
+    from panel.io import document
+    if getattr(document._garbage_collect, "_sph1d", False):
+        return
+
+    def _garbage_collect():  # a task Panel runs on the server's event loop
+        release_memory_soon()
+
+    _garbage_collect._sph1d = True
+    _garbage_collect.original = document._garbage_collect
+    document._garbage_collect = _garbage_collect
+
+
+
+_trim = {"pending": False, "since": 0.0, "busy": None}
+
+#: the longest a release waits for a quiet moment (a page that plays all lesson long)
+RELEASE_WAIT_S = 60.0
+#: a callback this late means the loop still has work queued (here and in app.pool)
+LATE_S = 0.05
+
+
+def release_memory_soon(delay=5.0, busy=None):
+    """After sessions are destroyed: ``delay`` s later, at a moment when the event loop
+    runs on time (and ``busy()`` is false, if given), collect their cyclic garbage (Bokeh
+    documents and models refer to each other) and give the freed memory back to the OS
+    (glibc's malloc_trim; the servers run with PYTHONMALLOC=malloc, app.serving.server,
+    so that Python objects live in malloc's heap and a class that has left leaves no
+    resident memory behind). Call on the event loop. The collection scans every object
+    of the process: with the page pools full, 1.0-1.3 s of the loop on the AMD EPYC
+    machine (2026-12-18). Pages play their runs in the browser, so a collection delays
+    the server's next messages, not a playback; it waits for a moment when the loop
+    has nothing queued, ``RELEASE_WAIT_S`` at most."""
+    if busy is not None:
+        _trim["busy"] = busy
+    if _trim["pending"]:
+        return
+    _trim["pending"] = True
+    _trim["since"] = time.monotonic()
+    _later(delay)
+
+
+def _later(delay):
+    from tornado.ioloop import IOLoop
+    due = time.monotonic() + delay
+    IOLoop.current().call_later(delay, lambda: _release_when_quiet(due))
+
+
+def _release_when_quiet(due):
+    busy = _trim["busy"]
+    waited = time.monotonic() - _trim["since"]
+    late = time.monotonic() - due > LATE_S
+    if waited < RELEASE_WAIT_S and (late or (busy is not None and busy())):
+        _later(0.5)
+        return
+    _release()
+
+
+def release_pending():
+    """True while a release is scheduled (pages were closed and their memory is not back yet)."""
+    return _trim["pending"]
+
+
+def _release():
+    _trim["pending"] = False
+    gc.collect()
+    try:
+        ctypes.CDLL(None).malloc_trim(0)
+    except (OSError, AttributeError):  # not glibc: the memory stays with the process
+        pass

@@ -1,0 +1,153 @@
+"""The explorer's settings: every control as a parameter with its bounds and meaning,
+and the solver Config they make. No Panel here (tested without a page).
+
+A preset sets every control; a library material gives its body's rho0 and Ca
+from the impact speed (paper eq. 6); ``config()`` builds the run's Config and
+refuses, in one line (ConfigError), what the solver would not take.
+"""
+
+import param
+
+import solver
+from solver import PRESETS, ConfigError, Layer
+from solver.kernels import KERNELS
+from solver.materials import MATERIALS
+
+from .bodies import BODIES
+
+REAL_CASES = ["al-glass-al", "al-carbon-al", "st-glass-st", "st-carbon-st"]
+CURRENT = "current settings"
+_MATERIAL_CHOICES = ["custom"] + list(MATERIALS)
+
+
+def _rho0(default):
+    return param.Number(default, bounds=(0.01, 20.0), step=0.01, doc="reference density rho0 "
+                        "(units of the projectile's density)")
+
+
+def _ca(default):
+    return param.Number(default, bounds=(0.01, 50.0), step=0.01, doc="Cauchy number Ca = rho0 u^2/K")
+
+
+def _material():
+    return param.Selector(default="custom", objects=_MATERIAL_CHOICES,
+                          doc="library material in physical units, or custom rho0/Ca")
+
+
+class Settings(param.Parameterized):
+    """The controls of one explorer session and the Config they make."""
+
+    preset = param.Selector(default="al-glass-al", objects=list(PRESETS), doc="the paper's cases")
+    impact_speed = param.Number(10.0, bounds=(0.5, 30.0), step=0.5, doc="impact speed (km/s)")
+    reference_density = param.Number(2700.0, bounds=(100.0, 25000.0), step=10.0,
+                                      doc="projectile density (kg/m3): the density scale")
+    material_projectile = _material()
+    rho0_projectile = _rho0(1.0)
+    ca_projectile = _ca(3.7)
+    material_layer1 = _material()
+    rho0_layer1 = _rho0(1.0)
+    ca_layer1 = _ca(3.7)
+    material_layer2 = _material()
+    rho0_layer2 = _rho0(0.7037)
+    ca_layer2 = _ca(7.6)
+    material_layer3 = _material()
+    rho0_layer3 = _rho0(1.0)
+    ca_layer3 = _ca(3.7)
+    alpha_rho = param.Number(0.3, bounds=(0.0, 2.0), step=0.01, doc=(
+        "Strength of the paper's pressure diffusion in the continuity equation (eq. 22): it smooths "
+        "pressure jumps between particles, which removes the spurious blips at interfaces."))
+    density_term = param.Boolean(True, doc="the paper's new density term (eq. 22)")
+    gap = param.Number(0.0, bounds=(0.0, 0.5), step=0.01, doc=(
+        "Distance the projectile flies before it touches the target (units of L); the bodies "
+        "close it at their relative speed."))
+    n_per_length = param.Integer(400, bounds=(50, 4000), step=50, doc="particles per unit length")
+    t_end = param.Number(0.75, bounds=(0.01, 3.0), step=0.01, doc="end time")
+    eta = param.Number(1.2, bounds=(0.5, 4.0), step=0.05, doc=(
+        "Smoothing length over particle spacing, h = eta dx: how many neighbours each particle "
+        "averages over; larger smooths shocks more."))
+    kernel = param.Selector(default="gaussian", objects=list(KERNELS), doc=(
+        "The smoothing function W(x, h) each particle spreads over its neighbours; the paper uses "
+        "the Gaussian (eq. 11)."))
+    time_step = param.Selector(default="fixed", objects=["fixed", "cfl"])
+    dt = param.Number(1e-4, bounds=(1e-6, 1e-3), doc="fixed time step")
+    omega = param.Number(0.25, bounds=(0.01, 1.0), step=0.01, doc=(
+        "CFL safety factor (eq. 19): the time step as a fraction of the time a sound wave needs "
+        "to cross one smoothing length."))
+    spall_strength = param.Number(1.5, bounds=(0.01, 100.0), step=0.1, doc=(
+        "Tension (GPa) the material withstands before it breaks apart (spalls); compared with the "
+        "run's most negative pressure when the materials are physical."))
+    show_reference = param.Boolean(False, doc="overlay the Godunov reference (solver.reference)")
+    side_by_side = param.Boolean(False, doc="the same run with the new term switched the other way, "
+                                 "beside it (the paper's Fig. 3 vs Fig. 4)")
+    time = param.Number(0.0, bounds=(0.0, 100.0), doc="the playhead a link opens at (the page plays from there)")
+
+    CONFIG_PARAMS = ("impact_speed", "reference_density",
+                     *(f"{k}_{b}" for b in BODIES for k in ("material", "rho0", "ca")),
+                     "alpha_rho", "density_term", "gap", "n_per_length", "t_end", "eta", "kernel",
+                     "time_step", "dt", "omega")
+
+    def __init__(self, **params):
+        preset = params.get("preset", self.param.preset.default)
+        super().__init__(preset=preset)
+        self._names = {}
+        self._geometry = None
+        self._apply_preset(preset)
+        self.param.update(**{k: v for k, v in params.items() if k != "preset"})
+
+    def _apply_preset(self, name):
+        cfg = solver.load_case(name)
+        values = {"alpha_rho": cfg.alpha_rho, "gap": cfg.gap, "n_per_length": cfg.n_per_length,
+                  "t_end": cfg.t_end, "density_term": cfg.density_term, "kernel": cfg.kernel, "eta": cfg.eta,
+                  "time_step": cfg.time_step, "dt": cfg.dt, "omega": cfg.omega}
+        for key, body in zip(BODIES, cfg.bodies):
+            values.update({f"material_{key}": "custom", f"rho0_{key}": body.rho0, f"ca_{key}": body.ca})
+            self._names[key] = body.name
+        self._geometry = cfg
+        self.param.update(**values)
+
+    @param.depends("impact_speed", "reference_density", *(f"material_{b}" for b in BODIES), watch=True)
+    def _on_material(self):
+        """Library materials give rho0 and Ca from the impact speed (paper eq. 6)."""
+        values = {}
+        if self.material_projectile != "custom":
+            values["reference_density"] = MATERIALS[self.material_projectile].density
+        ref = values.get("reference_density", self.reference_density)
+        for b in BODIES:
+            key = getattr(self, f"material_{b}")
+            if key != "custom":
+                rho0, ca = MATERIALS[key].nondim(self.impact_speed, ref)
+                values[f"rho0_{b}"], values[f"ca_{b}"] = round(rho0, 6), round(ca, 6)
+                self._names[b] = key
+        self.param.update(**values)
+
+    def config(self):
+        """The solver Config of the current controls (ConfigError if refused)."""
+        geo = self._geometry
+        bodies = [Layer(getattr(self, f"rho0_{b}"), getattr(self, f"ca_{b}"), g.thickness, self._names[b])
+                  for b, g in zip(BODIES, geo.bodies)]
+        frame_dt = max(geo.frame_dt, self.t_end / 600)  # at most ~600 frames per run
+        return solver.Config(
+            name=self.preset, projectile=bodies[0], layers=tuple(bodies[1:]),
+            projectile_velocity=geo.projectile_velocity, target_velocity=geo.target_velocity,
+            gap=self.gap, n_per_length=self.n_per_length, alpha_rho=self.alpha_rho, eta=self.eta,
+            density_term=self.density_term, kernel=self.kernel, time_step=self.time_step,
+            dt=self.dt, omega=self.omega, t_end=self.t_end, frame_dt=frame_dt)
+
+    def safe_config(self):
+        try:
+            return self.config()
+        except ConfigError:
+            return None
+
+    def gpa_per_unit(self, cfg):
+        """GPa per pressure unit (rho_ref u_impact^2) when every body is a library material
+        at the set impact speed (its rho0 and Ca match the library's), else None."""
+        names = [b.name for b in cfg.bodies]
+        if not all(n in MATERIALS for n in names):
+            return None
+        ref = MATERIALS[names[0]].density
+        for body in cfg.bodies:
+            rho0, ca = MATERIALS[body.name].nondim(self.impact_speed, ref)
+            if abs(rho0 - body.rho0) > 1e-3 * rho0 or abs(ca - body.ca) > 1e-3 * ca:
+                return None
+        return ref * (self.impact_speed * 1e3) ** 2 / 1e9

@@ -1,0 +1,144 @@
+"""The sidebar of the explorer's page: what each control is, in the order of its sections.
+
+``control_spec`` lists the controls for app.controls (one component draws them
+all); a tip for each says what it means. The texts under some controls (the
+case's description, the materials table) follow the values (``_derive``).
+"""
+
+import html
+
+import panel as pn
+import param
+
+from solver import DESCRIPTIONS
+from solver.materials import MATERIALS
+
+from .bodies import BODIES, BODY_TITLES
+from .controls import Controls
+from .player import Exports
+
+SIDEBAR_WIDTH = 320
+FIGURE_HEIGHT = 245
+TIPS = {
+    "rho0": "Reference density of this body's material, where its pressure is zero (units of the "
+            "projectile's density).",
+    "ca": "Cauchy number Ca = rho0 u_impact^2 / K: the impact's kinetic energy over the material's "
+          "stiffness K. Large Ca: a soft material, strongly compressed.",
+    "material": "A material of the library in physical units: rho0 and Ca then follow from the impact "
+                "speed (paper eq. 6).",
+    "density_term": "Switch the paper's new term (eq. 22) on, or run standard SPH.",
+    "show_reference": "Overlay the Godunov reference: the same problem solved on a fine grid with the "
+                      "exact Riemann solver at every cell face.",
+    "side_by_side": "Run the other setting of the new term beside this one (the paper's Fig. 3 against "
+                    "Fig. 4).",
+    "n_per_length": "Particles per unit length: resolution; the run time grows with it.",
+    "t_end": "How long to simulate, in units of L / u_impact.",
+    "dt": "Fixed time step (paper: 1e-4); too large and the run goes unstable and says so.",
+    "time_step": "A fixed dt, or one from the CFL bound (eq. 19) with the omega below.",
+    "preset": "The paper's cases: its test case (Table 2), with a gap, and four real shields.",
+    "impact_speed": "Impact speed in km/s: sets rho0 and Ca of library materials (paper eq. 6).",
+    "reference_density": "The projectile's density (kg/m3): the unit of every density.",
+    "speed": "Playback speed: simulated time per second of wall time.",
+    "time": "The playhead: drag to see any computed frame.",
+}
+
+
+def _tip(explorer, pname):
+    return TIPS.get(pname) or TIPS.get(pname.split("_")[0]) or explorer.param[pname].doc
+
+
+def _slider(explorer, pname, label, digits=2):
+    """A slider over the parameter's bounds and step, applied on release (app.controls)."""
+    p = explorer.param[pname]
+    return {"kind": "slider", "name": pname, "label": label, "tip": _tip(explorer, pname), "min": p.bounds[0],
+            "max": p.bounds[1], "step": p.step, "digits": digits, "integer": isinstance(p, param.Integer)}
+
+
+def _check(explorer, pname, label):
+    return {"kind": "check", "name": pname, "label": label, "tip": _tip(explorer, pname)}
+
+
+def _select(explorer, pname, label, tip=None):
+    return {"kind": "select", "name": pname, "label": label, "tip": tip or _tip(explorer, pname),
+            "options": list(explorer.param[pname].objects)}
+
+
+def _body_section(explorer, body):
+    return {"title": BODY_TITLES[body], "open": body == "layer2", "items": [
+        _select(explorer, f"material_{body}", "material", TIPS["material"]),
+        _slider(explorer, f"rho0_{body}", "density rho0", 3),
+        _slider(explorer, f"ca_{body}", "Cauchy number Ca", 3)]}
+
+
+def materials_table(explorer, values):
+    """The bodies' materials, rho0, Ca, sound speed c = Ca^-1/2 and impedance Z = rho0 c (HTML)."""
+    rows = []
+    for b in BODIES:
+        rho0, ca, key = values[f"rho0_{b}"], values[f"ca_{b}"], values[f"material_{b}"]
+        name = MATERIALS[key].label if key != "custom" else (explorer._names.get(b) or "custom")
+        c = ca ** -0.5
+        rows.append(f"<tr><td>{html.escape(BODY_TITLES[b].replace('Target ', ''))}</td><td>{html.escape(name)}</td>"
+                    f"<td>{rho0:.4f}</td><td>{ca:.3f}</td><td>{c:.3f}</td><td>{rho0 * c:.3f}</td></tr>")
+    return ("<table><tr><th>body</th><th>material</th><th>rho0</th><th>Ca</th><th>c</th><th>Z</th></tr>"
+            + "".join(rows) + "</table>")
+
+
+def _derive(explorer):
+    """(disabled, texts) of the controls' values: a library material fixes rho0 and Ca;
+    the case's description and the materials table follow the values."""
+    def derive(values):
+        off = [f"{k}_{b}" for b in BODIES if values[f"material_{b}"] != "custom" for k in ("rho0", "ca")]
+        return off, {"describe": html.escape(DESCRIPTIONS[values["preset"]]),
+                     "materials": materials_table(explorer, values)}
+    return derive
+
+
+def control_spec(explorer):
+    """The sidebar's sections of controls, top to bottom (app.controls.Controls.spec)."""
+    lesson = {"title": "Lesson", "open": True, "items": [
+        {"kind": "buttons", "buttons": [
+            {"name": "previous", "label": "◀ back", "tip": "the previous lesson step"},
+            {"name": "next", "label": "next ▶", "primary": True,
+             "tip": "the next lesson step: sets the controls and the URL"}]},
+        {"kind": "note", "html": "Four steps through the physics, each with a caption above the plots and its "
+                                 "own URL: click <em>next</em>."}]}
+    method = {"title": None, "items": [
+        _select(explorer, "preset", "case (paper presets)", TIPS["preset"]),
+        {"kind": "text", "name": "describe"},
+        _check(explorer, "density_term", "new density term (eq. 22)"),
+        _check(explorer, "show_reference", "show the Godunov reference (exact Riemann faces)"),
+        _check(explorer, "side_by_side", "side by side: the other setting of the new term"),
+        _slider(explorer, "alpha_rho", "alpha_rho"),
+        _slider(explorer, "gap", "gap")]}
+    physical = {"title": "Materials in physical units", "items": [
+        _slider(explorer, "impact_speed", "impact speed (km/s)", 1),
+        _slider(explorer, "reference_density", "projectile density (kg/m3)", 0),
+        _slider(explorer, "spall_strength", "spall strength (GPa)", 1),
+        {"kind": "text", "name": "materials"}]}
+    dt = explorer.param.dt
+    advanced = {"title": "Advanced", "items": [
+        _slider(explorer, "n_per_length", "particles per unit length"),
+        _slider(explorer, "t_end", "end time"),
+        _slider(explorer, "eta", "smoothing eta = h/dx"),
+        _select(explorer, "kernel", "kernel"),
+        {"kind": "radio", "name": "time_step", "label": "time step", "tip": TIPS["time_step"],
+         "options": list(explorer.param.time_step.objects)},
+        {"kind": "number", "name": "dt", "label": "dt (fixed)", "tip": TIPS["dt"], "min": dt.bounds[0],
+         "max": dt.bounds[1], "step": 1e-5},
+        _slider(explorer, "omega", "CFL omega")]}
+    return [lesson, method, *[_body_section(explorer, b) for b in BODIES], physical, advanced]
+
+
+def controls(explorer):
+    """The sidebar: the controls (one component, app.controls) and the exports (the
+    player answers them: it knows the playhead)."""
+    form = Controls(explorer, control_spec(explorer), derive=_derive(explorer), refuse=explorer.refuse,
+                    setter=explorer.set_from_page,
+                    clicks={"previous": explorer.previous_lesson, "next": explorer.next_lesson},
+                    dark=pn.config.theme == "dark", sizing_mode="stretch_width", margin=(4, 0),
+                    css_classes=["sph1d-form-pane"])
+    return pn.Column(
+        form, pn.pane.Markdown("**Export** (PNG: toolbar of each plot)", margin=(8, 10, 0, 10)),
+        Exports(sizing_mode="stretch_width"), sizing_mode="stretch_width", css_classes=["sph1d-controls"])
+
+
