@@ -6,9 +6,10 @@ with the new term switched the other way) and ``ref`` (the Godunov reference).
 ``show(role, key, make)`` takes the store's record of ``key`` (app.serving.store:
 one computation per distinct run in the process) or submits a new one to the
 role's runner (app.serving.compute). The page goes on showing the record it has
-until the new one has its first chunk (a stored run has all of them): a slider
-dragged over five values shows each run that completes, newest last, and a run
-still computing plays as far as it has arrived.
+until a newer one has its first chunk (a stored run has all of them): a slider
+dragged over five values shows each run that computes (the one under way, then
+the newest; those replaced while queued never start), and a run still computing
+plays as far as it has arrived.
 
 Delivery is event-driven, not a periodic tick: a record's worker calls
 ``_wake`` after each chunk, which schedules one ``flush`` on the session's event
@@ -21,8 +22,8 @@ import logging
 import threading
 import time
 
-from .serving.compute import GATE, Runner
-from .serving.store import STORE
+from .serving import compute, store as stores
+from .serving.compute import Runner
 
 log = logging.getLogger(__name__)
 ROLES = ("main", "twin", "ref")
@@ -31,13 +32,18 @@ QUIET_MS = 60
 
 
 class _Role:
-    __slots__ = ("name", "runner", "key", "shown", "next", "sent", "done_sent", "mine")
+    __slots__ = ("name", "runner", "key", "shown", "pending", "sent", "done_sent", "mine")
 
     def __init__(self, name, runner):
         self.name, self.runner = name, runner
-        self.key = self.shown = self.next = None
+        self.key = self.shown = None
+        self.pending = []  # records asked for after the shown one, oldest first
         self.sent, self.done_sent = 0, False
         self.mine = set()  # ids of the records this session computed itself
+
+    @property
+    def next(self):
+        return self.pending[-1] if self.pending else None
 
 
 class RunControl:
@@ -45,7 +51,8 @@ class RunControl:
     record's run; ``done(role, record)`` -> the "done" message's fields, called once
     per record as it is first sent finished; ``player``: its ``send`` and ``ready``."""
 
-    def __init__(self, player, doc, meta, done, page_left=lambda: False, store=STORE, gate=GATE):
+    def __init__(self, player, doc, meta, done, page_left=lambda: False, store=None, gate=None):
+        store, gate = store or stores.STORE, gate or compute.GATE
         self.player, self.doc, self.store = player, doc, store
         self._meta, self._done, self._page_left = meta, done, page_left
         self.roles = {r: _Role(r, Runner(f"sph1d-{r}", gate=gate, stop_also=page_left)) for r in ROLES}
@@ -79,7 +86,7 @@ class RunControl:
         if rec is None:
             fresh = make()
             r.runner.submit(fresh, replace_running=not live)
-            r.mine = {fresh.run_id}
+            r.mine.add(fresh.run_id)
             rec = self.store.start(key, fresh)
             if rec is not fresh:  # another session started it meanwhile: follow that one
                 fresh.cancel(self.gate)
@@ -92,18 +99,19 @@ class RunControl:
         """Stop showing ``role`` (its run is cancelled if it is this session's alone)."""
         r = self.roles[role]
         r.runner.cancel()
-        for rec in (r.shown, r.next):
+        for rec in [r.shown, *r.pending]:
             if rec is not None:
                 rec.unfollow(self._wake)
         had = r.shown is not None
-        r.key = r.shown = r.next = None
+        r.key = r.shown = None
+        r.pending = []
         if had:
             self.player.send({"kind": "clear", "role": role})
 
     def _switch_later(self, r, rec):
-        if r.next is not None and r.next is not rec:
-            r.next.unfollow(self._wake)
-        r.next = rec
+        if rec in r.pending:
+            r.pending.remove(rec)
+        r.pending.append(rec)
         rec.follow(self._wake)
         if rec.chunks or rec.finished:
             self.flush()
@@ -149,14 +157,17 @@ class RunControl:
                 log.exception("sending the %s run failed", r.name)
 
     def _flush_role(self, r):
-        nxt = r.next
-        if nxt is not None and (nxt.chunks or nxt.finished):
-            if nxt.status == "cancelled" and not nxt.chunks:
-                r.next = None  # superseded before it computed anything
-                return
-            if r.shown is not None and r.shown is not nxt:
-                r.shown.unfollow(self._wake)
-            r.shown, r.next, r.sent, r.done_sent = nxt, None, 0, False
+        for rec in [p for p in r.pending if p.cancelled and p is not r.next]:
+            r.pending.remove(rec)  # replaced or stopped: never shown
+            rec.unfollow(self._wake)
+        ready = [p for p in r.pending if p.chunks or (p.finished and p is r.next)]
+        nxt = ready[-1] if ready else None
+        if nxt is not None:
+            for old in [r.shown, *r.pending[:r.pending.index(nxt)]]:
+                if old is not None and old is not nxt:
+                    old.unfollow(self._wake)
+            r.pending = r.pending[r.pending.index(nxt) + 1:]
+            r.shown, r.sent, r.done_sent = nxt, 0, False
             msg = {"kind": "run", "role": r.name, "run": nxt.run_id, "meta": self._meta(r.name, nxt)}
         elif r.shown is not None and (len(r.shown.chunks) > r.sent or (r.shown.finished and not r.done_sent)):
             msg = {"kind": "chunk", "role": r.name, "run": r.shown.run_id}
@@ -175,10 +186,13 @@ class RunControl:
     def messages(self, role):
         """What a page without this role's run needs to show it whole (``Player.initial``)."""
         r = self.roles[role]
-        rec = r.shown if r.next is None else r.next
-        if rec is None or not rec.finished:
+        rec = r.next or r.shown
+        if rec is None or not rec.finished or rec.status != "done":
             return []
-        r.shown, r.next, r.sent, r.done_sent = rec, None, len(rec.chunks), True
+        for old in [r.shown, *r.pending]:
+            if old is not None and old is not rec:
+                old.unfollow(self._wake)
+        r.shown, r.pending, r.sent, r.done_sent = rec, [], len(rec.chunks), True
         return [{"kind": "run", "role": role, "run": rec.run_id, "meta": self._meta(role, rec),
                  "chunks": [whole(rec)], "done": self._done(role, rec)}]
 
@@ -186,10 +200,9 @@ class RunControl:
         """The page says which run of each role it has: it gets the rest of those, or all of
         the ones it lacks."""
         for name, r in self.roles.items():
-            if r.next is None and r.shown is not None and have.get(name) != r.shown.run_id:
-                r.next = r.shown  # sent again from its first chunk
-            elif r.shown is not None and have.get(name) == r.shown.run_id:
-                pass  # it came with the page (Player.initial); the rest follows
+            if r.shown is not None and have.get(name) != r.shown.run_id and not r.pending:
+                r.pending = [r.shown]  # sent again from its first chunk
+                r.shown = None
         self.flush()
 
     def wait(self, timeout=30.0):
@@ -197,7 +210,7 @@ class RunControl:
         end = time.perf_counter() + timeout
         while time.perf_counter() < end:
             self.flush()
-            pending = [r for r in self.roles.values() if r.next is not None or
+            pending = [r for r in self.roles.values() if r.pending or
                        (r.shown is not None and not (r.shown.finished and r.done_sent))]
             if not pending:
                 return True
@@ -208,7 +221,7 @@ class RunControl:
         self.closed = True
         for r in self.roles.values():
             r.runner.close()
-            for rec in (r.shown, r.next):
+            for rec in [r.shown, *r.pending]:
                 if rec is not None:
                     rec.unfollow(self._wake)
 

@@ -34,7 +34,7 @@ from .records import BatchRecord, ReferenceRecord, RunRecord
 from .runs import RunControl
 from .serving.compute import Runner
 from .serving.memory import release_memory_soon
-from .serving.store import STORE
+from .serving import store as stores
 from .settings import CURRENT, REAL_CASES, Settings
 from .study_view import StudyView
 from .views import Figures
@@ -294,7 +294,7 @@ class Explorer(Links, Settings):
         if not configs:
             self.compare_status = "choose at least one case"
             return
-        self._compare = self.compare_runner.submit(BatchRecord(configs, store=STORE))
+        self._compare = self.compare_runner.submit(BatchRecord(configs, store=stores.STORE))
         self._compare.follow(self._compare_progress)
         self.compare_status = f"computing {len(configs)} runs..."
 

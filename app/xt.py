@@ -3,10 +3,11 @@ one image (Datashader, through HoloViews), with the body interfaces as paths.
 
 Data outnumber pixels here (301 frames x 440 particles, 132,000 values, for a
 plot ~600 x 340 px), so the server aggregates them to pixels and sends the image,
-not the points. Each frame's particles are a row of quads between their midpoints
-(``quads``): a curvilinear QuadMesh that Datashader rasterises, so a pixel takes
-the pressure of the particles it covers, and zooming in (the range streams of
-HoloViews' ``rasterize``) re-aggregates at the new resolution.
+not the points. The run is a curvilinear QuadMesh (``quads``: a quad around each
+particle at each frame) that Datashader rasterises, so a pixel takes the mean
+pressure of the quads it covers, with no gaps between frames or particles, and
+zooming in (the range streams of HoloViews' ``rasterize``) re-aggregates at the
+new resolution.
 
 HoloViews and Datashader are imported when the tab is first opened (or at a
 server's warm-up, app/explorer.py), so a page's first build does not pay for them.
@@ -22,20 +23,12 @@ HEIGHT = 340
 
 
 def quads(frames):
-    """(X, T, P) of a run: X and T the (frames + 1, particles + 1) corners of the quads,
-    P the (frames, particles) pressures. A quad spans its particle's neighbourhood in x
-    (midway to each neighbour; half a spacing beyond the ends) and half a frame's time
-    on each side."""
+    """(X, T, P) of a run, each (frames, particles): each particle's x and time at each
+    frame, and its pressure. As a curvilinear QuadMesh each value fills the quad around
+    its (x, t), midway to its neighbours in x and to the frames before and after."""
     x = np.stack([f.x for f in frames])
-    p = np.stack([f.p for f in frames])
     t = np.array([f.t for f in frames])
-    mid = 0.5 * (x[:, 1:] + x[:, :-1])
-    edges = np.concatenate([x[:, :1] - (mid[:, :1] - x[:, :1]), mid, x[:, -1:] + (x[:, -1:] - mid[:, -1:])], axis=1)
-    # corners in time: between frames, and half a frame beyond the first and the last
-    tc = np.concatenate([[t[0] - 0.5 * (t[1] - t[0])], 0.5 * (t[1:] + t[:-1]), [t[-1] + 0.5 * (t[-1] - t[-2])]]) \
-        if t.size > 1 else np.array([t[0] - 0.5, t[0] + 0.5])
-    xc = np.concatenate([edges[:1], 0.5 * (edges[1:] + edges[:-1]), edges[-1:]], axis=0)
-    return xc, np.broadcast_to(tc[:, None], xc.shape), p
+    return x, np.broadcast_to(t[:, None], x.shape).copy(), np.stack([f.p for f in frames])
 
 
 def interface_paths(frames, counts):
@@ -63,12 +56,23 @@ def xt_plot(frames, counts, ranges):
 
 
 def load():
-    """Import HoloViews with its Bokeh backend, and Datashader (~1-2 s, once per process)."""
+    """Import HoloViews with its Bokeh backend, and Datashader (~2 s, once per process)."""
     import holoviews as hv
     import holoviews.operation.datashader  # noqa: F401
     if "bokeh" not in hv.Store.renderers:
         hv.extension("bokeh", logo=False)
     return hv
+
+
+def warm():
+    """Load, and rasterise a small run once: Datashader compiles its curvilinear
+    quadmesh kernels on first use (~5 s here), then a run takes 40-60 ms."""
+    import solver
+    load()
+    cfg = solver.Config(n_per_length=20, t_end=0.01, frame_dt=0.0025)
+    res = solver.simulate(cfg)
+    from .figures import axis_ranges
+    xt_plot(res.frames, cfg.body_counts(), axis_ranges(cfg))[()]
 
 
 class XT:

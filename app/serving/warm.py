@@ -80,8 +80,8 @@ def warm():
     solver.warm_up()
     fill_store()
     try:  # the x-t tab's HoloViews and Datashader, imported now rather than in a visitor's click
-        from ..xt import load
-        load()
+        from ..xt import warm as warm_xt
+        warm_xt()
     except ImportError:  # the app extra without them: the tab says so when opened
         log.warning("HoloViews or Datashader missing: the x-t tab will not draw")
     tune_gc()

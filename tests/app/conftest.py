@@ -1,24 +1,38 @@
-import contextlib
-import time
+"""The explorer without a browser: its messages to the page, decoded as the page does."""
 
+import contextlib
+
+import numpy as np
 import panel as pn
 import pytest
 from bokeh.document import Document
 from panel.io.state import set_curdoc
+
+from fakepage import Page
 
 
 @pytest.fixture(scope="session", autouse=True)
 def compiled_solver():
     """The solver's kernels compiled (or loaded from Numba's cache) once, before any test:
     a fresh clone compiles them in 5-10 s, 29 s on this machine in a slow hour (2026-12-21), and that
-    belongs to no test's wait for a run (``tick_until``'s 30 s)."""
+    belongs to no test's wait for a run."""
     import solver
     solver.warm_up()
 
 
+@pytest.fixture(autouse=True)
+def store(monkeypatch):
+    """A fresh, empty run store in place of the process's (each test computes its own runs)."""
+    from app.serving import store as stores
+    fresh = stores.RunStore()
+    monkeypatch.setattr(stores, "STORE", fresh)
+    yield fresh
+    fresh.clear()
+
+
 @pytest.fixture
 def explorer_factory():
-    from app.state import Explorer
+    from app.session import Explorer
     made = []
 
     def make(**params):
@@ -32,29 +46,24 @@ def explorer_factory():
     pn.state.reset()
 
 
-def _tick_until(explorer, predicate, timeout=30.0):
-    """Drive the periodic callback by hand until predicate() holds."""
-    end = time.perf_counter() + timeout
-    while time.perf_counter() < end:
-        explorer.tick()
-        if predicate():
-            return True
-        time.sleep(0.01)
-    raise AssertionError("condition not reached in time")
-
-
 @pytest.fixture
-def tick_until():
-    return _tick_until
+def shown(explorer_factory):
+    """``shown(**params)`` -> (explorer, Page): an explorer whose page is open, its first run started."""
+    def make(**params):
+        e = explorer_factory(**params)
+        page = Page(e)
+        e.start()
+        return e, page
+    return make
 
 
 @contextlib.contextmanager
 def _built_page(preset="test-case"):
     """(doc, explorer, page): the explorer's page in a document, as a session builds it
     (no server); closed and Panel's state reset on leaving."""
-    from app.page import serve_page
-    from app.state import Explorer
-    from app.widgets import build_page
+    from app.page import build_page
+    from app.serving.toolkit import serve_page
+    from app.session import Explorer
     doc = Document()
     with set_curdoc(doc):
         e = Explorer(preset=preset)
