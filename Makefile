@@ -19,7 +19,7 @@ $(STAMP): pyproject.toml
 # one explorer process per core behind nginx (app/cluster.py; without nginx: one process)
 serve: $(STAMP)
 	@bash scripts/ensure-nginx || true
-	$(BIN)/python -m app.cluster --address $(ADDRESS) --port $(PORT)
+	$(BIN)/python -m app.serving.cluster --address $(ADDRESS) --port $(PORT)
 
 chromium:
 	@bash scripts/ensure-chromium

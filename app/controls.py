@@ -9,9 +9,9 @@ built with the page at no server cost.
 
 The browser's range, checkbox, select, radio and number inputs stand in for
 Panel's widgets. A slider sends its value as it is dragged (its ``input`` events,
-at most one every ``LIVE_MS`` and only while none is unanswered: the server's
-queue runs the newest value once the run under way is done, ``live``) and again
-on release (its ``change`` event), whose run always ends the drag.
+at most one every ``LIVE_MS``, marked ``live``: the server's queue runs the newest
+value once the run under way is done) and again on release (its ``change``
+event), whose run always ends the drag.
 
 Both ways:
 - server -> browser: ``values`` (name -> value of the target's parameters),
@@ -26,7 +26,9 @@ Both ways:
   Each message is numbered per control, and the server says the last number it
   took (``acked``, set after the value): an input shows the server's value only
   once its own messages are all taken, so the echo of an earlier step does not
-  pull back a slider moved again meanwhile (five quick arrow presses, a drag).
+  pull back a slider moved again meanwhile (five quick arrow presses, a drag). A
+  value the page set is not echoed, and its number is acknowledged with the next
+  change the server sends: a plain slider move costs no message back.
 """
 
 import contextlib
@@ -68,22 +70,24 @@ class Controls(JSComponent):
         target.param.watch(self._pull, names)
 
     def _pull(self, *events):
-        if self._from_page is not None and all((e.name, e.new) == self._from_page for e in events):
+        new = {e.name: e.new for e in events}
+        values = {**self.values, **new}
+        updates = {}
+        if self._from_page is not None and all((n, v) == self._from_page for n, v in new.items()):
             with param.parameterized.discard_events(self):  # the page has it already (see _take)
-                self.values = {**self.values, **{e.name: e.new for e in events}}
-            return
-        values = {**self.values, **{e.name: e.new for e in events}}
-        if self._acks:
-            self.values, self.acked = values, {**self.acked, **self._acks}  # acked after the values
-            self._acks = {}
+                self.values = values
         else:
-            self.values = values
+            updates["values"] = values
         if self._derive:
             disabled, texts = self._derive(values)
             if disabled != self.disabled:
-                self.disabled = disabled
+                updates["disabled"] = disabled
             if texts != self.texts:
-                self.texts = texts
+                updates["texts"] = texts
+        if updates and self._acks:  # acknowledged after the values (see the module's docstring)
+            updates["acked"], self._acks = {**self.acked, **self._acks}, {}
+        if updates:
+            self.param.update(**updates)
 
     def _handle_msg(self, data):
         if not isinstance(data, dict):
@@ -241,12 +245,12 @@ export function render({ model }) {
       label.appendChild(value)
       input = make("input")
       Object.assign(input, {type: "range", min: c.min, max: c.max, step: c.step})
-      // while dragged: the newest value, at most every live_ms and only once the last is answered
-      let timer = null
+      // while dragged: the newest value, at most every live_ms (the server's queue runs the
+      // newest once the run under way is done)
+      let timer = null, last = null
       const live = () => {
         timer = null
-        if (!settled(c.name)) { timer = setTimeout(live, model.live_ms); return }
-        if (Number(input.value) !== Number(model.values[c.name])) send(c.name, Number(input.value), true)
+        if (Number(input.value) !== last) { last = Number(input.value); send(c.name, last, true) }
       }
       input.addEventListener("input", () => {
         value.textContent = shown(c, input.value)
@@ -254,6 +258,7 @@ export function render({ model }) {
       })
       input.addEventListener("change", () => {
         if (timer !== null) { clearTimeout(timer); timer = null }
+        last = null
         send(c.name, Number(input.value))
       })
       set = (v) => { input.value = v; value.textContent = shown(c, v) }

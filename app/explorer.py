@@ -2,7 +2,7 @@
 
 The first session of a server process (``panel serve --warm`` makes one at
 start-up) loads the solver's compiled kernels and computes the runs every
-visitor may ask for (app.serving.warm). Each browser session gets its own
+visitor may ask for (app.warm). Each browser session gets its own
 Explorer; its first run starts at once (a stored run costs nothing and comes
 with the page) and the browser plays it. Pages of the default URL are built
 ahead while the server is idle (app.serving.pool).
@@ -16,7 +16,8 @@ import panel as pn
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 from app.page import build_page  # noqa: E402
-from app.serving import pool, toolkit, warm  # noqa: E402
+from app import warm  # noqa: E402
+from app.serving import pool, toolkit  # noqa: E402
 from app.session import Explorer  # noqa: E402
 
 pn.extension(notifications=True)

@@ -54,6 +54,11 @@ class _Followed(Job):
             if fn in self._followers:
                 self._followers.remove(fn)
 
+    def followed_by_others(self, fn):
+        """True if anyone but ``fn`` follows the record (another page shows the run)."""
+        with self._lock:
+            return any(f != fn for f in self._followers)  # (bound methods: equal, not identical)
+
     def _tell(self):
         with self._lock:
             followers = list(self._followers)
@@ -249,8 +254,12 @@ class StudyRecord(_Followed):
             self.outcome = run_study(self.study, client=self.client_factory(), batch_size=1, on_result=took,
                                      should_stop=should_stop)
             return
+        from solver.study import Outcome
+
         from .serving.compute import GATE
         gate, ticket = self.gate or GATE, self.ticket  # one turn at the gate per point
+        self.outcome = Outcome(self.study)
+        t0 = time.perf_counter()
         for i, cfg in self.study.points():
             if should_stop():
                 return
@@ -262,14 +271,17 @@ class StudyRecord(_Followed):
                 return
             self.waiting = False
             try:
-                status, _, values, _ = measure_point(cfg, self.study.metrics, self.study.profile_time(cfg),
-                                                     self.study.reference_cells,
-                                                     should_stop=lambda: not gate.checkpoint(ticket) or should_stop())
+                status, message, values, seconds = measure_point(
+                    cfg, self.study.metrics, self.study.profile_time(cfg), self.study.reference_cells,
+                    should_stop=lambda: not gate.checkpoint(ticket) or should_stop())
             finally:
                 gate.leave(ticket)
             if status != NOT_RUN:
+                self.outcome.records[i] = (status, message, values, seconds)
+                self.outcome.ran += 1
                 self.results.append((i, status, values))
                 self._tell()
+        self.outcome.wall_time = time.perf_counter() - t0
 
     @property
     def progress(self):

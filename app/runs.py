@@ -2,7 +2,9 @@
 the messages that carry it to the browser's player.
 
 Roles: ``main`` (the run of the controls), ``twin`` (side by side: the same run
-with the new term switched the other way) and ``ref`` (the Godunov reference).
+with the new term switched the other way) and ``ref`` (the Godunov reference). A
+run's key is its Config, whatever role shows it (a twin is the run of its own
+settings); the reference's is ``("reference", config, cells)``.
 ``show(role, key, make)`` takes the store's record of ``key`` (app.serving.store:
 one computation per distinct run in the process) or submits a new one to the
 role's runner (app.serving.compute). The page goes on showing the record it has
@@ -55,7 +57,8 @@ class RunControl:
         store, gate = store or stores.STORE, gate or compute.GATE
         self.player, self.doc, self.store = player, doc, store
         self._meta, self._done, self._page_left = meta, done, page_left
-        self.roles = {r: _Role(r, Runner(f"sph1d-{r}", gate=gate, stop_also=page_left)) for r in ROLES}
+        keep = lambda job: getattr(job, "followed_by_others", lambda fn: False)(self._wake)  # noqa: E731
+        self.roles = {r: _Role(r, Runner(f"sph1d-{r}", gate=gate, stop_also=page_left, keep=keep)) for r in ROLES}
         self._lock = threading.Lock()
         self._scheduled = False
         self.closed = False

@@ -71,6 +71,7 @@ class Explorer(Links, Settings):
         self._view = None  # (config, colors, labels, layers) the figures are set up for
         self._cfg = None  # the Config of the run on show
         self._time_used = False
+        self.live = None  # the figures, built once the parameters are set
         super().__init__(**params)
         cfg = self.safe_config() or solver.load_case(self.preset)
         ranges = figures.axis_ranges(cfg)
@@ -164,7 +165,7 @@ class Explorer(Links, Settings):
         label = f"with the new term (alpha_rho = {twin.alpha_rho:g})" if twin.density_term \
             else "standard SPH (no density term)"
         self.live.twin_figure.title.text = f"pressure p, {label}"
-        self.runs.show("twin", ("twin", twin), lambda: RunRecord(twin), live=self._live)
+        self.runs.show("twin", twin, lambda: RunRecord(twin), live=self._live)
 
     def _show_reference(self, cfg):
         self.live.set_reference_visible(self.show_reference)
@@ -175,15 +176,21 @@ class Explorer(Links, Settings):
 
     @param.depends("show_reference", watch=True)
     def _on_show_reference(self):
-        if self._started and not self._batch:
+        if self.live is None:
+            return
+        self.live.set_reference_visible(self.show_reference)
+        if self._started and not self._batch and self._cfg is not None:
             self._show_reference(self._cfg)
             self._send_url()
 
     @param.depends("side_by_side", watch=True)
     def _on_side_by_side(self):
+        if self.live is None:
+            return
+        self.live.set_twin_visible(self.side_by_side)
         if self._batch:
             self._restart_due = True
-        elif self._started:
+        elif self._started and self._cfg is not None:
             self._show_twin(self._cfg)
             self._send_url()
 

@@ -19,7 +19,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from playwright.sync_api import sync_playwright  # noqa: E402
 
-from app.devserver import free_port, start_server, stop_server  # noqa: E402
+from app.serving.server import free_port, start_server, stop_server  # noqa: E402
 from browsers import launch, local_only  # noqa: E402
 from pagejs import control_input  # noqa: E402
 

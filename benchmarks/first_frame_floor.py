@@ -29,7 +29,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from app.devserver import free_port, start_server, stop_server, wait_pool_full  # noqa: E402
+from app.serving.server import free_port, start_server, stop_server, wait_pool_full  # noqa: E402
 from browsers import launch, local_only  # noqa: E402
 from room import FIRST_FRAME  # noqa: E402
 

@@ -36,7 +36,7 @@ from bokeh.document import Document  # noqa: E402
 from panel.io.state import set_curdoc  # noqa: E402
 
 from app.page import serve_page, speed_up_bokeh, tune_gc  # noqa: E402
-from app.state import Explorer  # noqa: E402
+from app.session import Explorer  # noqa: E402
 from app.widgets import build_page  # noqa: E402
 
 PHASES = ("Explorer", "build_page", "get_root (server_doc)", "serialise (to_json)")

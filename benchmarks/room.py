@@ -31,10 +31,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "server"))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from app import visitors  # noqa: E402
+import visitors  # noqa: E402
 from browsers import launch, local_only  # noqa: E402
-from app.cluster import start_cluster  # noqa: E402
-from app.devserver import (cpu_seconds, free_port, pool_state, rss_mb, start_server, stop_server,  # noqa: E402
+from app.serving.cluster import start_cluster  # noqa: E402
+from servers import (cpu_seconds, free_port, pool_state, rss_mb, start_server, stop_server,  # noqa: E402
                            thread_count as threads, wait_pool_full)
 from liveness import LivenessProbe  # noqa: E402
 

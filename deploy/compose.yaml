@@ -1,7 +1,7 @@
 # sph1d on several containers: two explorer replicas behind nginx (least connections,
 # websocket affinity by cookie: app/cluster.py). One replica per core or machine;
 # to add one, add a service with the next address and regenerate nginx.conf:
-#   python -m app.cluster --nginx-config --backend 172.28.0.11:5006 --backend 172.28.0.12:5006 \
+#   python -m app.serving.cluster --nginx-config --backend 172.28.0.11:5006 --backend 172.28.0.12:5006 \
 #       --listen 80 > deploy/nginx.conf
 # Run from the repository's top folder:
 #   docker compose -f deploy/compose.yaml up --build

@@ -1,10 +1,15 @@
 """Shared browser set-up: Debian's chromium, and pages that may only reach localhost."""
 
 import os
+import sys
 
 import pytest
 
-from app.devserver import split_cpus
+# the tests' own helpers (simulated visitors, the server's log and OS counters), outside
+# the installed package: tests/support
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "support"))
+
+from servers import split_cpus  # noqa: E402
 
 CHROMIUM = "/usr/bin/chromium"
 PINNED_CHROMIUM = os.path.join(os.path.dirname(__file__), "bin", "chromium-pinned")

@@ -222,14 +222,18 @@ class Runner:
     """A daemon worker thread, started on the first submit, that runs the newest job.
 
     ``stop_also()``: polled with each job's chunks; True cancels it (the page has
-    left). ``close`` stops and joins the thread."""
+    left). ``keep(job)``: True if others still want the job (another session's page
+    shows the same run, app.serving.store): then neither a newer job, nor
+    ``stop_also``, nor ``close`` cancels it; it finishes, and the thread then ends.
+    ``close`` stops and joins the thread."""
 
     _ids = itertools.count(1)
 
-    def __init__(self, name="sph1d-solver", gate=None, stop_also=None):
+    def __init__(self, name="sph1d-solver", gate=None, stop_also=None, keep=None):
         self.name = name
         self.gate = gate or GATE
         self._stop_also = stop_also or (lambda: False)
+        self._keep = keep or (lambda job: False)
         self._cv = threading.Condition()
         self._pending = None
         self._current = None
@@ -243,7 +247,7 @@ class Runner:
             if self._closed:
                 raise RuntimeError("runner is closed")
             job.run_id = next(self._ids)
-            if self._current is not None and replace_running:
+            if self._current is not None and replace_running and not self._keep(self._current):
                 self._current.cancel(self.gate)
             if self._pending is not None:
                 self._pending.cancel(self.gate)
@@ -257,7 +261,7 @@ class Runner:
     def cancel(self):
         with self._cv:
             for job in (self._current, self._pending):
-                if job is not None:
+                if job is not None and not self._keep(job):
                     job.cancel(self.gate)
 
     @property
@@ -277,7 +281,7 @@ class Runner:
                     return
                 job, self._pending = self._pending, None
                 self._current = job
-            job.run(self.gate, lambda: self._closed or self._stop_also())
+            job.run(self.gate, lambda: (self._closed or self._stop_also()) and not self._keep(job))
             with self._cv:
                 self._current = None
 
@@ -286,14 +290,19 @@ class Runner:
         return self._thread is not None and self._thread.is_alive()
 
     def close(self, timeout=5.0):
-        """Stop the worker; returns True when the thread has ended."""
+        """Stop the worker; returns True when the thread has ended (a job others still want
+        is left to finish: the thread ends after it, and this returns False at once)."""
         with self._cv:
             self._closed = True
-            for job in (self._current, self._pending):
-                if job is not None:
-                    job.cancel(self.gate)
+            kept = self._current is not None and self._keep(self._current)
+            if self._current is not None and not kept:
+                self._current.cancel(self.gate)
+            if self._pending is not None:
+                self._pending.cancel(self.gate)
             self._pending = None
             self._cv.notify()
+        if kept:
+            return False
         if self._thread is not None:
             self._thread.join(timeout)
             return not self._thread.is_alive()

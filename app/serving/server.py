@@ -1,4 +1,4 @@
-"""Start `panel serve` of the explorer in a subprocess (browser tests and benchmarks)."""
+"""Start and stop `panel serve` of the explorer in a subprocess (app.serving.cluster, and the tests)."""
 
 import os
 import re
@@ -18,19 +18,6 @@ def free_port():
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
-
-
-def split_cpus():
-    """(server CPUs, browser CPUs) for a load test on one machine: the server gets the
-    first CPU and the browsers the others, as if they ran on the users' machines.
-
-    Measured on two cores: ten chromium pages sharing the server's CPUs kept its event
-    loop waiting for a CPU 60-100% of the time (/liveness p95 295-491 ms); on a core of
-    its own, 42.5 ms. A higher nice value for the browsers does not do it: each chromium
-    process starts its own session, the kernel's autogroups share the CPU between
-    sessions, and chromium sets its own threads' priorities. One CPU: no split."""
-    cpus = sorted(os.sched_getaffinity(0))
-    return (cpus[:1], cpus[1:]) if len(cpus) >= 2 else (None, cpus)
 
 
 #: how long a page's session waits for its websocket (Bokeh's default 15 s): under a
@@ -117,35 +104,10 @@ def server_log(proc):
 _POOL_LINE = re.compile(r"page pool: .*?(\d+) of (\d+) ready")
 
 
-def cpu_seconds(pid):
-    """CPU seconds (user + system) process ``pid`` has used."""
-    with open(f"/proc/{pid}/stat") as f:
-        fields = f.read().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
-
-
-def rss_mb(pid):
-    """Resident memory of process ``pid`` in MB."""
-    with open(f"/proc/{pid}/status") as f:
-        return next(int(line.split()[1]) / 1024 for line in f if line.startswith("VmRSS:"))
-
-
-def thread_count(pid):
-    """The OS threads of process ``pid``."""
-    return len(os.listdir(f"/proc/{pid}/task"))
-
-
 def pool_state(proc):
     """(ready, size) of the process's page pool (app.pool) from its log; None before its first line."""
     lines = _POOL_LINE.findall(server_log(proc))
     return tuple(map(int, lines[-1])) if lines else None
-
-
-def pool_events(proc):
-    """How many pages the process's pool has built and handed out, from its log."""
-    text = server_log(proc)
-    return {"built": len(re.findall(r"page pool: \d+ of \d+ ready \(", text)),
-            "handed out": text.count("page pool: handed out a page")}
 
 
 def wait_pool_full(proc, timeout=300.0):

@@ -1,6 +1,8 @@
 """The explorer without a browser: its messages to the page, decoded as the page does."""
 
 import contextlib
+import os
+import time
 
 import numpy as np
 import panel as pn
@@ -20,6 +22,16 @@ def compiled_solver():
     solver.warm_up()
 
 
+@pytest.fixture(scope="session", autouse=True)
+def toolkit_patches():
+    """The toolkit patches a server process applies at start (app.serving.toolkit.install)."""
+    from app.serving import toolkit
+    # Bokeh's error diagnostics stay on here (the server turns them off): a callback of the
+    # wrong signature still fails in these tests
+    os.environ.setdefault("BOKEH_PERFORM_ERROR_DIAGNOSTICS", "true")
+    assert toolkit.install()
+
+
 @pytest.fixture(autouse=True)
 def store(monkeypatch):
     """A fresh, empty run store in place of the process's (each test computes its own runs)."""
@@ -28,6 +40,24 @@ def store(monkeypatch):
     monkeypatch.setattr(stores, "STORE", fresh)
     yield fresh
     fresh.clear()
+
+
+def _tick_until(explorer, predicate, timeout=60.0):
+    """Do what the session's loop does when a worker says it has news (its Study's map,
+    Compare, the runs to the page) until ``predicate()`` holds."""
+    end = time.perf_counter() + timeout
+    while time.perf_counter() < end:
+        explorer.study.tick()
+        explorer.runs.flush()
+        if predicate():
+            return True
+        time.sleep(0.01)
+    raise AssertionError("condition not reached in time")
+
+
+@pytest.fixture
+def tick_until():
+    return _tick_until
 
 
 @pytest.fixture

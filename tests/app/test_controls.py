@@ -105,13 +105,38 @@ def test_the_lesson_buttons_step_through_the_lessons(form_page):
     assert e.lesson == len(LESSONS)
 
 
-def test_each_message_taken_is_acknowledged_after_its_value(form_page):
+def test_a_value_the_page_set_is_not_echoed_and_acknowledged_with_the_next_change(form_page):
+    """A slider move costs no message back: the page has the value. Its number is
+    acknowledged with the next change the server sends, after the values."""
     e, form = form_page
     order = []
-    form.param.watch(lambda ev: order.append(ev.name), ["values", "acked"])
+    form.param.watch(lambda *evs: order.extend(ev.name for ev in evs), ["values", "acked"])
     form._handle_msg({"name": "gap", "value": 0.1, "seq": 3})
-    assert order[0] == "values" and order[-1] == "acked" and form.acked == {"gap": 3}
-    form._handle_msg({"name": "gap", "value": 9, "seq": 4})  # refused, and acknowledged too
-    assert form.acked == {"gap": 4} and e.gap == pytest.approx(0.1)
+    assert e.gap == pytest.approx(0.1) and form.values["gap"] == pytest.approx(0.1)
+    assert order == [] and form.acked == {}  # nothing sent
+    e.preset = "st-glass-st"  # the server's own change: the values, then the acknowledgement
+    assert order[:2] == ["values", "acked"] and form.acked == {"gap": 3}
+    form._handle_msg({"name": "gap", "value": 9, "seq": 4})  # refused: acknowledged at once
+    assert form.acked == {"gap": 4} and e.gap == pytest.approx(0.0)
     form._handle_msg({"name": "gap", "value": 0.2, "seq": True})  # not a number: no acknowledgement
+    e.alpha_rho = 0.5
     assert form.acked == {"gap": 4} and e.gap == pytest.approx(0.2)
+
+
+def test_a_value_that_changes_others_sends_them_at_once(form_page):
+    """A library material from the page fixes its body's rho0 and Ca: those, the lock and
+    the material itself go back with the acknowledgement."""
+    e, form = form_page
+    form._handle_msg({"name": "material_layer2", "value": "steel", "seq": 1})
+    assert form.values["material_layer2"] == "steel" and form.acked == {"material_layer2": 1}
+    assert form.values["rho0_layer2"] == pytest.approx(8000 / 2700, abs=1e-6) and "rho0_layer2" in form.disabled
+
+
+def test_a_dragged_slider_is_taken_as_live(form_page):
+    e, form = form_page
+    seen = []
+    form._setter = lambda name, value, live: seen.append((name, value, live))
+    form._handle_msg({"name": "alpha_rho", "value": 0.4, "live": True})
+    form._handle_msg({"name": "alpha_rho", "value": 0.41})
+    form._handle_msg({"name": "alpha_rho", "value": 0.42, "live": "yes"})  # only a true boolean is live
+    assert seen == [("alpha_rho", 0.4, True), ("alpha_rho", 0.41, False), ("alpha_rho", 0.42, False)]

@@ -1,23 +1,23 @@
-"""The full garbage collection after pages close (app.page.release_memory_soon) waits
-for a moment when no page plays, and for RELEASE_WAIT_S at most; it runs once per
-batch of closed pages."""
+"""The full garbage collection after pages close (app.serving.memory.release_memory_soon):
+once per batch of closed pages, after its delay, at a moment when the event loop has
+nothing queued, and after RELEASE_WAIT_S at most; Panel's own collection asks for it."""
 
 import time
 
 import pytest
 from tornado.ioloop import IOLoop
 
-from app import page
+from app.serving import memory
 
 
 @pytest.fixture
 def releases(monkeypatch):
     """The times (monotonic) at which a release ran; the pending state reset."""
     ran = []
-    monkeypatch.setattr(page, "_release", lambda: (ran.append(time.monotonic()),
-                                                   page._trim.update(pending=False)))
-    monkeypatch.setitem(page._trim, "pending", False)
-    monkeypatch.setitem(page._trim, "busy", None)
+    monkeypatch.setattr(memory, "_release", lambda: (ran.append(time.monotonic()),
+                                                     memory._trim.update(pending=False)))
+    monkeypatch.setitem(memory._trim, "pending", False)
+    monkeypatch.setitem(memory._trim, "busy", None)
     return ran
 
 
@@ -28,49 +28,53 @@ def _run(loop, seconds):
     loop.close()
 
 
-def test_a_release_waits_while_a_page_plays_and_runs_once_it_stops(releases):
+def test_pages_closed_together_are_released_once_after_the_delay(releases):
     loop = IOLoop()
-    playing = [True]
     start = time.monotonic()
 
     def close_pages():
-        page.release_memory_soon(delay=0.2, busy=lambda: playing[0])
-        page.release_memory_soon(delay=0.2)  # a second page closed: the same release
-        loop.call_later(1.5, lambda: playing.__setitem__(0, False))
+        memory.release_memory_soon(delay=0.3)
+        memory.release_memory_soon(delay=0.3)  # a second page closed: the same release
 
     loop.add_callback(close_pages)
-    _run(loop, 0.2 + 3.0)
-    assert len(releases) == 1  # one collection for both pages
-    waited = releases[0] - start
-    assert 1.5 <= waited <= 1.5 + 0.5 + 0.3  # the next check after the playback stopped (every 0.5 s)
-    assert page._trim["pending"] is False
-
-
-def test_a_release_runs_after_release_wait_s_even_if_pages_never_stop(releases, monkeypatch):
-    monkeypatch.setattr(page, "RELEASE_WAIT_S", 1.0)
-    loop = IOLoop()
-    start = time.monotonic()
-    loop.add_callback(lambda: page.release_memory_soon(delay=0.2, busy=lambda: True))
-    _run(loop, 2.5)
-    assert len(releases) == 1
-    assert 1.0 <= releases[0] - start <= 1.0 + 0.5 + 0.3
-
-
-def test_a_release_on_a_quiet_server_runs_after_its_delay(releases):
-    loop = IOLoop()
-    start = time.monotonic()
-    loop.add_callback(lambda: page.release_memory_soon(delay=0.3, busy=lambda: False))
     _run(loop, 1.5)
     assert len(releases) == 1
     assert 0.3 <= releases[0] - start <= 0.3 + 0.3
+    assert memory._trim["pending"] is False
+
+
+def test_a_release_waits_while_the_loop_is_busy_and_runs_once_it_is_quiet(releases):
+    loop = IOLoop()
+    start = time.monotonic()
+
+    def busy():  # a crowd's page builds: every callback runs late
+        if time.monotonic() - start < 1.5:
+            time.sleep(0.12)
+            loop.add_callback(busy)
+
+    loop.add_callback(lambda: memory.release_memory_soon(delay=0.2))
+    loop.add_callback(busy)
+    _run(loop, 3.5)
+    assert len(releases) == 1
+    assert 1.5 <= releases[0] - start <= 1.5 + 0.5 + 0.3  # the next check once the loop is on time
+
+
+def test_a_release_runs_after_release_wait_s_even_if_the_loop_never_rests(releases, monkeypatch):
+    monkeypatch.setattr(memory, "RELEASE_WAIT_S", 1.0)
+    loop = IOLoop()
+    start = time.monotonic()
+    loop.add_callback(lambda: memory.release_memory_soon(delay=0.2, busy=lambda: True))
+    _run(loop, 2.5)
+    assert len(releases) == 1
+    assert 1.0 <= releases[0] - start <= 1.0 + 0.5 + 0.3
 
 
 def test_panels_own_collection_after_a_destroyed_document_asks_for_ours(releases, monkeypatch):
     import gc
     from panel.io import document
     monkeypatch.setattr(document, "_garbage_collect", document._garbage_collect)  # restored after
-    page.defer_panels_collection()
-    page.defer_panels_collection()  # idempotent
+    memory.defer_panels_collection()
+    memory.defer_panels_collection()  # idempotent
     assert document._garbage_collect.original.__module__ == "panel.io.document"
     full = []
     monkeypatch.setattr(gc, "collect", lambda *a: full.append(a))
@@ -78,7 +82,7 @@ def test_panels_own_collection_after_a_destroyed_document_asks_for_ours(releases
     start = time.monotonic()
     loop.add_callback(document._garbage_collect)  # as Panel's scheduled task calls it
     pending = []
-    loop.call_later(0.2, lambda: pending.append(page._trim["pending"]))
+    loop.call_later(0.2, lambda: pending.append(memory._trim["pending"]))
     _run(loop, 5.0 + 0.8)
     assert full == []  # Panel's own gc.collect() did not run (ours is stubbed by the fixture)
     assert pending == [True]  # ours was asked for at once

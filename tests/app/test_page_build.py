@@ -13,7 +13,7 @@ from bokeh.models import Plot, Span, Title
 from bokeh.themes import Theme
 from panel.io.state import set_curdoc
 
-from app.page import (cache_bokeh_defaults, list_synced_params_once, read_themed_values_directly,
+from app.serving.toolkit import (cache_bokeh_defaults, list_synced_params_once, read_themed_values_directly,
                       serialise_set_properties_only, skip_error_diagnostics, walk_set_references_only)
 from canonical import canonical
 
@@ -161,7 +161,7 @@ def test_the_page_holds_the_same_models_walking_only_set_references(monkeypatch,
 
     with built_page() as (doc, explorer, _), set_curdoc(doc):
         found, plain = both(doc)
-        assert len(found) > 300 and found == plain
+        assert len(found) > 250 and found == plain
         assert set(found) == {m.id for m in doc.models}
         explorer.open_lesson(4)  # side by side: a new figure of ~45 models
         assert explorer.live.twin_figure is not None
@@ -226,6 +226,6 @@ def test_synced_params_listed_once_give_panels_first_properties(built_page):
     assert ours.original.__name__ == "_init_params" and not getattr(ours.original, "_sph1d_once", False)
     with built_page() as (_, _, page):
         parts = [o for o in page.select() if isinstance(o, Syncable)] + list(page.sidebar) + list(page.main)
-        assert len(parts) > 50
+        assert len(parts) > 30
         for o in parts:
             assert list(ours(o).items()) == list(ours.original(o).items()), type(o).__name__

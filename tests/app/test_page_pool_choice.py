@@ -6,7 +6,7 @@ from types import SimpleNamespace
 import pytest
 from bokeh.util.token import generate_jwt_token, generate_session_id, get_token_payload
 
-from app import pool
+from app.serving import pool
 
 
 def _pool(ready=2):
@@ -76,9 +76,10 @@ def test_a_page_that_fails_to_build_turns_the_pool_off_and_is_logged(caplog):
     assert not p._scheduled
 
 
-def test_no_page_is_built_while_a_shown_page_plays(monkeypatch):
-    """A build holds the event loop for ~0.5 s: it waits while a visitor watches a run play."""
-    import app.state
+def test_pages_are_built_one_every_gap_once_closed_pages_are_freed(monkeypatch):
+    """A build holds the event loop for ~0.3 s; pages play in their browsers, so the pool
+    waits only for closed pages' memory to be back, and builds one page every GAP_S."""
+    from app.serving import memory
 
     class Counting(pool.PagePool):
         def build(self):
@@ -89,36 +90,11 @@ def test_no_page_is_built_while_a_shown_page_plays(monkeypatch):
     p.last_session -= 10 * pool.IDLE_S
     later = []
     monkeypatch.setattr(p, "schedule", lambda delay=0.0: later.append(delay))
-    monkeypatch.setattr("app.page.release_pending", lambda: False)
-    monkeypatch.setattr(app.state, "animating", lambda: True)
+    monkeypatch.setattr(memory, "release_pending", lambda: True)  # closed pages not freed yet
     p._due = time.monotonic()
     p._fill()
     assert p.built == 0 and later == [0.5]  # asked again in 0.5 s
-    monkeypatch.setattr(app.state, "animating", lambda: False)  # the run has played to its end
+    monkeypatch.setattr(memory, "release_pending", lambda: False)
     p._due = time.monotonic()
     p._fill()
     assert p.built == 1 and len(p.docs) == 1 and later == [0.5, pool.GAP_S]  # then one every GAP_S
-
-
-def test_animating_means_a_shown_page_is_playing_or_was_just_used(explorer_factory):
-    import app.state as app_state
-    from app.state import _OPEN, animating
-    e = explorer_factory(preset="test-case")
-    _OPEN.add(e)  # shown in a browser (its "document ready")
-    try:
-        e.playing = True
-        assert animating()
-        e.playing = False
-        assert not animating()
-        e.step(1)  # touched: in use for ACTIVE_S more
-        assert animating()
-        e._active_at -= app_state.ACTIVE_S
-        assert not animating()
-        e.playing = True
-        e.tick()  # a tick while it plays marks it in use too
-        e.playing = False
-        assert animating()
-        e.close()  # its browser has gone
-        assert not animating()
-    finally:
-        _OPEN.discard(e)

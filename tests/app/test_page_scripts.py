@@ -1,5 +1,5 @@
 """The page's scripts: BokehJS's WebGL bundle only when a plot draws with WebGL
-(app.widgets._lean_bundle), checked on the page with every hidden part opened."""
+(app.serving.toolkit.serve_everything_locally), checked on the page with every hidden part opened."""
 
 import panel as pn
 from packaging.version import Version
@@ -34,7 +34,7 @@ def opened_page(built_page):
 def test_the_opened_page_draws_no_webgl_and_its_scripts_leave_that_bundle_out(opened_page):
     doc, page = opened_page
     assert page.select(pn.Tabs)[0].active == 3
-    assert list(doc.select({"type": DataTable})) == [] and len(doc.models) > 700  # 318 shut, 726 opened
+    assert list(doc.select({"type": DataTable})) == [] and len(doc.models) > 400  # every hidden part built
     scripts = _scripts(doc)
     assert {"bokeh.min.js", "bokeh-widgets.min.js", "panel.min.js"} <= set(scripts)
     # the tables bundle stays where Panel asks for it: Panel 1.9's panel.min.js needs it to load

@@ -13,7 +13,7 @@ import tornado.locks
 from bokeh.document import Document
 from panel.io import document as pdoc
 
-from app import panel_writes
+from app.serving import panel_writes
 
 
 class _Socket:
@@ -68,8 +68,9 @@ def _race():
     return written
 
 
-def test_the_mend_is_applied_with_the_app():
-    import app.state  # noqa: F401  (what panel serve imports through app/explorer.py)
+def test_the_mend_is_applied_with_the_toolkits_patches():
+    from app.serving import toolkit
+    toolkit.install()  # what app/explorer.py does at a server's start
     assert getattr(pdoc._dispatch_msgs, "_sph1d_mended", False)
 
 

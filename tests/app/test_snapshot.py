@@ -9,7 +9,7 @@ from bokeh.models import ColumnDataSource, Div
 from bokeh.protocol import Protocol
 from panel.io.state import set_curdoc
 
-from app import snapshot
+from app.serving import snapshot
 
 
 @pytest.fixture
@@ -49,7 +49,8 @@ def test_an_unchanged_page_gets_its_snapshot_which_is_bokehs_own_reply_once(page
 
 
 def _restart(e):
-    e.alpha_rho = 0.7  # the app's own change: a new run, the figures reset, the status
+    e.start()
+    e.preset = "st-glass-st"  # the app's own change: new axes, new loci on the p-u plane
 
 
 def _stream(e):
@@ -126,7 +127,7 @@ def test_a_pooled_pages_get_skips_panels_stylesheet_walk_only_while_it_is_unchan
     carry Panel's CDN URLs)."""
     from bokeh.models import ImportedStyleSheet
     from panel.io.resources import CDN_DIST, LOCAL_DIST
-    from app import pool
+    from app.serving import pool
     doc, e = page
     walks = []
     patch = pool._skip_done_css(lambda root, dist_url: walks.append(root))

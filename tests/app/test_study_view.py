@@ -21,7 +21,7 @@ def test_a_study_fills_the_map_with_the_numbers_of_the_solver(explorer_factory, 
     e.n_per_length = 100
     s = _small(e, metric="peak velocity", gauge="C")
     job = s.launch()
-    e.tick()
+    s.tick()
     assert job is not None and len(s.source.data["value"]) == 9
     tick_until(e, lambda: job.finished and s.progress == 100, timeout=120)
     assert job.status == "done" and "9 points done" in s.status

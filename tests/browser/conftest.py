@@ -2,7 +2,7 @@
 
 import pytest
 
-from app.devserver import free_port, start_server, stop_server
+from app.serving.server import free_port, start_server, stop_server
 
 
 @pytest.fixture(scope="session")

@@ -5,7 +5,7 @@ import time
 
 import pytest
 
-from app.devserver import (cpu_seconds, free_port, pool_events, pool_state, rss_mb, server_log, split_cpus,
+from servers import (cpu_seconds, free_port, pool_events, pool_state, rss_mb, server_log, split_cpus,
                            start_server, stop_server, thread_count, wait_pool_full)
 from liveness import LivenessProbe
 

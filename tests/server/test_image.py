@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from app.devserver import free_port
+from servers import free_port
 
 ROOT = Path(__file__).resolve().parents[2]
 DOCKERFILE = (ROOT / "Dockerfile").read_text()

@@ -9,7 +9,7 @@ import pytest
 from pagejs import CONTROL, assert_clean, at_end, open_page, profile, set_control, status, wait_for
 
 import solver
-from app.devserver import SESSION_LIFETIME_MS
+from app.serving.server import SESSION_LIFETIME_MS
 
 pytestmark = pytest.mark.browser
 

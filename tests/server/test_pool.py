@@ -16,8 +16,8 @@ import pytest
 from pagejs import assert_clean, at_end, open_page, profile, set_control, status, wait_for
 
 import solver
-from app import visitors
-from app.devserver import free_port, split_cpus, start_server, stop_server
+import visitors
+from servers import free_port, split_cpus, start_server, stop_server
 from canonical import canonical, without_defaults
 from conftest import Served
 

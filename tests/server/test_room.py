@@ -18,10 +18,11 @@ import pytest
 from pagejs import assert_clean, at_end, open_page, profile, status, wait_for
 
 import solver
-from app import cluster as cluster_mod
-from app import pool, visitors
-from app.cluster import start_cluster
-from app.devserver import free_port
+from app.serving import cluster as cluster_mod
+import visitors
+from app.serving import pool
+from app.serving.cluster import start_cluster
+from servers import free_port
 from conftest import Served
 from liveness import LivenessProbe
 

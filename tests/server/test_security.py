@@ -33,7 +33,7 @@ def test_the_websocket_refuses_other_origins(served):
 
 
 def test_make_serve_binds_localhost_unless_told():
-    from app.cluster import main, public_origins
+    from app.serving.cluster import main, public_origins
     make = (ROOT / "Makefile").read_text()
     assert re.search(r"^ADDRESS \?= localhost$", make, re.M)
     serve = make.split("\nserve:", 1)[1].split("\n\n", 1)[0]

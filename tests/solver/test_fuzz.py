@@ -70,7 +70,7 @@ def test_random_toml_text_is_accepted_or_refused_cleanly(tmp_path_factory, text)
                                  st.lists(st.binary(max_size=10), max_size=3)), max_size=6))
 def test_url_parser_accepts_within_bounds_or_refuses(args):
     from app import query
-    from app.state import Explorer
+    from app.session import Explorer
     updates, errors = query.parse(args, Explorer, Explorer.URL_PARAMS)
     assert len(updates) + len(errors) == len(args)
     for key, value in updates.items():

@@ -151,7 +151,7 @@ async def crowd(base_url, n, within, how=visit, **kw):
 
 def teachers_link(lesson):
     """The query in the address bar of a page that has opened lesson step ``lesson``:
-    every setting of the page (app.state.Explorer._write_url): the link a class gets
+    every setting of the page (app.session.Explorer.query): the link a class gets
     when its teacher copies it."""
     from urllib.parse import urlencode
 
@@ -159,7 +159,7 @@ def teachers_link(lesson):
     from panel.io.state import set_curdoc
 
     from app import query
-    from app.state import Explorer
+    from app.session import Explorer
     with set_curdoc(Document()):
         e = Explorer()
         e.open_lesson(lesson)

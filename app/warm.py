@@ -16,13 +16,14 @@ log = logging.getLogger("bokeh.server.sph1d_warm")
 
 def known_views():
     """{key: (purpose, config)} of the runs worth keeping: the explorer's run of each
-    preset and lesson step, the twins of the steps shown side by side, and the paper's
-    cases for Compare (gauge histories only)."""
+    preset and lesson step ("run"), the twins of the steps shown side by side ("twin":
+    keyed by their own config, as any run is), and the paper's cases for Compare
+    ("gauges": histories only)."""
     import solver
     from solver import PRESETS
 
-    from ..lessons import LESSONS
-    from ..settings import Settings
+    from .lessons import LESSONS
+    from .settings import Settings
     views = [({"preset": p}, False) for p in PRESETS]
     for step in LESSONS:
         views.append((dict(step["settings"]), bool(step["settings"].get("side_by_side"))))
@@ -35,7 +36,7 @@ def known_views():
         out.setdefault(cfg, ("run", cfg))
         if twin:
             t = replace(cfg, density_term=not cfg.density_term)
-            out.setdefault(("twin", t), ("run", t))
+            out.setdefault(t, ("twin", t))  # a twin is the run of its own settings
     for name in PRESETS:
         cfg = solver.load_case(name)
         out.setdefault(("gauges", cfg), ("gauges", cfg))
@@ -46,10 +47,10 @@ def fill_store(store=None):
     """Compute every known run not stored yet; returns the seconds it took."""
     import solver
 
-    from ..records import RunRecord, _Done
-    from ..runs import whole
-    from .compute import Gate, Runner
-    from .store import STORE
+    from .records import RunRecord, _Done
+    from .runs import whole
+    from .serving.compute import Gate, Runner
+    from .serving.store import STORE
     store = store or STORE
     gate = Gate()
     t0 = time.perf_counter()
@@ -76,11 +77,11 @@ def warm():
     """Once per server process, before its first page (app/explorer.py)."""
     import solver
 
-    from .memory import tune_gc
+    from .serving.memory import tune_gc
     solver.warm_up()
     fill_store()
     try:  # the x-t tab's HoloViews and Datashader, imported now rather than in a visitor's click
-        from ..xt import warm as warm_xt
+        from .xt import warm as warm_xt
         warm_xt()
     except ImportError:  # the app extra without them: the tab says so when opened
         log.warning("HoloViews or Datashader missing: the x-t tab will not draw")

@@ -1,0 +1,164 @@
+"""The process's gate and the sessions' runners (app.serving.compute): at most one run
+per core, in turn, interactive runs before Study points, newest wins per session."""
+
+import threading
+import time
+from dataclasses import replace
+
+import pytest
+
+import solver
+from app.records import RunRecord, StudyRecord
+from app.serving.compute import INTERACTIVE, STUDY, Gate, Job, Runner, Ticket
+
+
+class Spin(Job):
+    """A job of ``seconds`` of chunks, polling should_stop between them as simulate does."""
+
+    def __init__(self, seconds, log=None, name="", priority=INTERACTIVE):
+        self.priority = priority
+        super().__init__()
+        self.seconds, self.log, self.name = seconds, log, name
+        self.chunks = 0
+
+    def execute(self, should_stop):
+        end = time.perf_counter() + self.seconds
+        if self.log is not None:
+            self.log.append(("start", self.name, time.perf_counter()))
+        while time.perf_counter() < end:
+            if should_stop():
+                return
+            t = time.perf_counter()
+            while time.perf_counter() - t < 0.001:  # a chunk of work
+                pass
+            self.chunks += 1
+
+
+def test_no_more_runs_compute_than_there_are_cores():
+    gate = Gate(cores=2)
+    inside, most, lock = [0], [0], threading.Lock()
+
+    def run():
+        t = Ticket()
+        assert gate.enter(t)
+        with lock:
+            inside[0] += 1
+            most[0] = max(most[0], inside[0])
+        time.sleep(0.02)
+        with lock:
+            inside[0] -= 1
+        gate.leave(t)
+
+    threads = [threading.Thread(target=run) for _ in range(8)]
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join(10)
+    assert most[0] == 2 and gate.state() == (0, 0, 0)
+
+
+def test_a_long_run_gives_its_core_to_a_waiting_one_at_its_next_slice():
+    gate = Gate(cores=1)
+    log = []
+    long = Spin(1.0, log, "long")
+    t = threading.Thread(target=long.run, args=(gate,))
+    t.start()
+    time.sleep(0.05)
+    short = Spin(0.01, log, "short")
+    asked = time.perf_counter()
+    short.run(gate)
+    started = next(x[2] for x in log if x[1] == "short")
+    assert started - asked < 0.1  # a slice (20 ms) and a chunk, not the long run's second
+    assert short.status == "done" and not long.finished
+    gate.cancel(long.ticket)
+    t.join(5)
+    assert long.status == "cancelled"
+
+
+def test_study_points_wait_behind_interactive_runs():
+    gate = Gate(cores=1)
+    log = []
+    study = Spin(0.5, log, "study", priority=STUDY)
+    t = threading.Thread(target=study.run, args=(gate,))
+    t.start()
+    time.sleep(0.05)
+    runs = [Spin(0.05, log, f"run{k}") for k in range(3)]
+    threads = [threading.Thread(target=r.run, args=(gate,)) for r in runs]
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join(10)
+    # the study had the core, gave it up at its slice, and got it back only when no run waited
+    chunks_before = study.chunks
+    assert all(r.status == "done" for r in runs) and not study.finished
+    t.join(10)
+    assert study.status == "done" and study.chunks > chunks_before
+
+
+def test_a_study_and_ten_sessions_at_once(monkeypatch):
+    """Every session's run starts within one run's time of its request, the Study
+    still advances, and a run whose page has left is cancelled."""
+    gate = Gate(cores=2)
+    from solver.study import Axis, Study
+    base = solver.load_case("al-glass-al")
+    study = Study(base, (Axis("alpha_rho", (0.1, 0.2, 0.3, 0.4)), Axis("gap", (0.0, 0.02))),
+                  metrics=("peak_velocity",))
+    job = StudyRecord(study, None, gate=gate)
+    studier = Runner("sph1d-study", gate=gate)
+    studier.submit(job)
+    time.sleep(0.2)
+    one = RunRecord(replace(base, alpha_rho=0.5))
+    one.run_id = 0
+    t0 = time.perf_counter()
+    one.run(Gate())
+    single = time.perf_counter() - t0  # one run's time alone
+    left = threading.Event()
+    runners = [Runner(f"sph1d-s{k}", gate=gate, stop_also=(left.is_set if k == 9 else None)) for k in range(10)]
+    recs = []
+    asked = time.perf_counter()
+    for k, r in enumerate(runners):
+        recs.append(r.submit(RunRecord(replace(base, alpha_rho=0.31 + 0.01 * k))))
+    time.sleep(0.05)
+    left.set()  # the tenth page leaves
+    end = time.perf_counter() + 60
+    while not all(rec.finished for rec in recs) and time.perf_counter() < end:
+        time.sleep(0.01)
+    for r in runners:
+        r.close(timeout=10)
+    starts = [rec.started_at - asked for rec in recs[:9]]
+    print(f"one run alone {single:.3f} s; nine sessions' runs started after {max(starts):.3f} s at most; "
+          f"the study had {len(job.results)} of {job.total} points")
+    assert max(starts) < single
+    assert all(rec.status == "done" for rec in recs[:9])
+    assert recs[9].status == "cancelled"
+    studier.close(timeout=60)
+    assert job.results  # it advanced: a fair share, not starved out of existence
+
+
+@pytest.mark.parametrize("how", ["close", "submit"])
+def test_a_job_still_queued_ends_cancelled_when_it_is_dropped(how):
+    """Closing the runner, or submitting a newer job, drops the queued one: it ends
+    cancelled with its finish time, never left 'queued'."""
+    started, release = threading.Event(), threading.Event()
+
+    class Blocking(Job):
+        def execute(self, should_stop):
+            started.set()
+            release.wait(5)
+
+    r = Runner("sph1d-test", gate=Gate(cores=1))
+    first = r.submit(Blocking())
+    assert started.wait(5)
+    queued = r.submit(Blocking(), replace_running=False)  # waits behind the first
+    if how == "close":
+        assert not r.close(timeout=0.05)  # the first still runs
+    else:
+        newest = r.submit(Blocking())
+    assert queued.finished and queued.status == "cancelled" and queued.finished_at is not None
+    assert first.cancelled and not first.finished  # asked to stop; it ends at its next check
+    release.set()
+    if how == "submit":
+        assert r.close(timeout=5)
+        assert newest.finished  # ran, or dropped by close
+    r._thread.join(5)
+    assert not r.alive and first.finished
