@@ -5,9 +5,20 @@ import time
 CDS = """(cols) => { for (const m of Bokeh.documents[0].all_models) {
   if (m.type === 'ColumnDataSource' && cols.every(c => c in m.data)) {
     return Object.fromEntries(cols.map(c => [c, Array.from(m.data[c])])); } } return null; }"""
-CONTROL = """(name) => { for (const m of Bokeh.documents[0].all_models) {
+CONTROL = """(name) => { for (const root of Object.values(Bokeh.index)) {
+  for (const v of root.owner.query((v) => v.model.data && v.model.data.spec !== undefined)) {
+    const el = v.shadow_el.querySelector(`input[data-name="${name}"], select[data-name="${name}"], .radios[data-name="${name}"]`);
+    if (!el) continue;
+    if (el.type === 'checkbox') return el.checked;
+    if (el.classList.contains('radios')) { const on = el.querySelector('input:checked'); return on ? on.value : null; }
+    if (el.tagName === 'SELECT') return el.value;
+    return el.value === '' ? null : Number(el.value); } }
+  return null; }"""  # a sidebar control's value, as the page's form (app.controls) shows it
+
+
+FORM = """(name) => { for (const m of Bokeh.documents[0].all_models) {
   const d = m.data; if (d && d.spec !== undefined && d.values && name in d.values) return d.values[name]; }
-  return null; }"""  # a sidebar control's value, as the page's form (app.controls) holds it
+  return null; }"""  # a control's value as the server last sent it to the form (exact, not the input's step)
 
 
 def wait_for(page, predicate, timeout=30.0, step=0.1):
@@ -47,7 +58,9 @@ def profile(page):
 
 
 def at_end(page, t_text):
-    return page.locator(".sph1d-time", has_text=t_text).count() > 0
+    """The player rests at time ``t_text`` ("t = 0.7500"): its run has played to there."""
+    state = player(page)
+    return bool(state and not state["playing"]) and page.locator(".sph1d-time", has_text=t_text).count() > 0
 
 
 def control_input(page, name):
@@ -65,11 +78,28 @@ def set_control(page, name, value):
 
 
 def status(page):
-    """The explorer's status line (run id, progress, errors)."""
-    for m in page.evaluate("""() => Array.from(Bokeh.documents[0].all_models)
-        .filter((m) => m.css_classes && m.css_classes.includes('sph1d-status')).map((m) => m.text)"""):
-        return m
-    return ""
+    """The explorer's status line (run id, progress, errors), as the player shows it."""
+    texts = page.locator(".sph1d-status").all_inner_texts()
+    return texts[0] if texts else ""
+
+
+def player(page):
+    """The player's state in the page (app/player.js): t, playing, speed, and per role the
+    run it has, how many of its frames and whether it is complete."""
+    return page.evaluate("() => window.__sph1d ? window.__sph1d.state() : null")
+
+
+def draws(page):
+    """How many frames the player has drawn so far."""
+    return page.evaluate("() => window.__sph1d ? window.__sph1d.draws() : 0")
+
+
+def count_server_frames(page):
+    """Start counting the websocket frames the server sends to ``page`` (call before the
+    page opens): returns the list the frames' sizes are appended to."""
+    frames = []
+    page.on("websocket", lambda ws: ws.on("framereceived", lambda f: frames.append(len(f))))
+    return frames
 
 
 def assert_clean(page):

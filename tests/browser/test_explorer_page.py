@@ -1,11 +1,14 @@
 """The served explorer in a real browser: data really changes in the page's Bokeh models."""
 
+import dataclasses
 import os
 import re
 from pathlib import Path
 
 import pytest
-from pagejs import CDS, CONTROL, assert_clean, at_end, control_input, open_page, profile, wait_for
+from pagejs import CDS, CONTROL, FORM, assert_clean, at_end, control_input, open_page, player, profile, wait_for
+
+import solver
 
 pytestmark = pytest.mark.browser
 
@@ -15,8 +18,8 @@ def test_page_loads_runs_and_fills_the_gauge_plot(page, server, tmp_path):
     open_page(page, f"{server}/explorer")
     # the default preset (al-glass-al, t_end = 0.75, dt = 1e-4) starts at once
     gauges = wait_for(page, lambda: (lambda d: d if d and len(d["A"]) >= 7501 else None)(
-        page.evaluate(CDS, ["t", "A"])))
-    assert gauges["t"][-1] == pytest.approx(0.75)
+        page.evaluate(CDS, ["t", "A"])))  # every step's gauge sample (to 16 bits, app.wire)
+    assert gauges["t"][-1] == pytest.approx(0.75, abs=1e-5)
     assert max(gauges["A"]) == pytest.approx(0.085, abs=0.01)  # the shock lifts gauge A to ~0.085
     d = wait_for(page, lambda: profile(page))
     assert len(d["x"]) == 440
@@ -33,6 +36,7 @@ def test_alpha_rho_slider_changes_the_plotted_data(page, server):
     open_page(page, f"{server}/explorer?preset=test-case")
     wait_for(page, lambda: at_end(page, "t = 0.2000"))
     before = profile(page)
+    first = player(page)["runs"]["main"]["run"]
     # a user's keys on the focused slider: five steps of 0.01, each applied as it lands
     handle = control_input(page, "alpha_rho")
     handle.focus()
@@ -40,10 +44,14 @@ def test_alpha_rho_slider_changes_the_plotted_data(page, server):
         handle.press("ArrowRight")
     wait_for(page, lambda: "alpha_rho=0.35" in page.url)
     assert page.evaluate(CONTROL, "alpha_rho") == pytest.approx(0.35)
-    wait_for(page, lambda: at_end(page, "t = 0.2000") and profile(page)["p"] != before["p"])
+    wait_for(page, lambda: player(page)["runs"]["main"]["run"] != first and at_end(page, "t = 0.2000"))
     after = profile(page)
     diff = max(abs(a - b) for a, b in zip(after["p"], before["p"]))
     assert diff > 1e-3  # a different run, not a redraw
+    final = solver.simulate(dataclasses.replace(solver.load_case("test-case"), alpha_rho=0.35),
+                            keep_frames=False).final
+    span = final.p.max() - final.p.min()
+    assert max(abs(a - b) for a, b in zip(after["p"], final.p)) <= span / 65535  # that value's run, to 16 bits
     assert_clean(page)
 
 
@@ -75,8 +83,9 @@ def test_a_library_material_locks_its_sliders_and_a_refused_value_is_said(page, 
     wait_for(page, lambda: page.evaluate(CONTROL, "material_layer2") == "steel"
              and control_input(page, "rho0_layer2").is_disabled())
     assert control_input(page, "ca_layer2").is_disabled() and not control_input(page, "rho0_layer1").is_disabled()
-    assert page.evaluate(CONTROL, "rho0_layer2") == pytest.approx(8000 / 2700, abs=1e-6)
-    assert page.evaluate(CONTROL, "ca_layer2") == pytest.approx(3.9, abs=1e-3)  # the paper's Table 3
+    assert page.evaluate(FORM, "rho0_layer2") == pytest.approx(8000 / 2700, abs=1e-6)
+    assert page.evaluate(FORM, "ca_layer2") == pytest.approx(3.9, abs=1e-3)  # the paper's Table 3
+    assert page.evaluate(CONTROL, "rho0_layer2") == pytest.approx(2.96)  # the slider, at its step of 0.01
     wait_for(page, lambda: _shown_value(page, "rho0_layer2") == "2.963")
     page.locator(".sph1d-form summary", has_text="Materials in physical units").click()
     assert "Steel AISI 1045" in page.locator(".sph1d-form .sph1d-text-materials").inner_text()

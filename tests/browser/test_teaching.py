@@ -14,12 +14,7 @@ FIGURES = """() => { const out = {}; for (const root of Object.values(Bokeh.inde
     const r = v.el.getBoundingClientRect();
     if (r.width > 0) out[v.model.title.text] = [r.left, r.top, r.right, r.bottom]; } }
   return out; }"""
-PLAYING = """() => { for (const m of Bokeh.documents[0].all_models)
-  if (m.label === '▶ play / ❚❚ pause') return m.active; return null; }"""
-TIME = "() => document.querySelector('body') && Array.from(Bokeh.documents[0].all_models)" \
-       ".filter((m) => m.css_classes && m.css_classes.includes('sph1d-time')).map((m) => m.text)[0]"
-MODAL_SHOWN = """() => { const m = document.getElementById('pn-Modal');
-  return m.style.display === 'block' && m.querySelector('.pn-modal-content').getBoundingClientRect().height > 20; }"""
+PLAYING = "() => window.__sph1d.state().playing"
 SIZES = [(1280, 720), (1920, 1080), (390, 844)]
 REGIONS = """() => { const s = document.getElementById('sidebar'), m = document.getElementById('main');
   return {sidebar: [s.scrollHeight, s.clientHeight], main: [m.scrollWidth, m.clientWidth],
@@ -72,7 +67,7 @@ def test_the_page_fits_the_screen(browser, guarded, server, tmp_path, width, hei
 
 
 def _time(page):
-    return float(re.search(r"t = ([0-9.]+)", page.evaluate(TIME)).group(1))
+    return float(re.search(r"t = ([0-9.]+)", page.locator(".sph1d-time").first.inner_text()).group(1))
 
 
 def test_space_plays_and_the_arrows_step_one_frame(page, server):
@@ -80,7 +75,7 @@ def test_space_plays_and_the_arrows_step_one_frame(page, server):
     wait_for(page, lambda: at_end(page, "t = 0.2000"), timeout=60)
     assert page.evaluate(PLAYING) is False
     # a focused button keeps no shortcut: focus the play button, as a click on it would
-    page.get_by_role("button", name="▶ play / ❚❚ pause").focus()
+    page.get_by_role("button", name="play or pause (space)").focus()
     page.keyboard.press("Space")
     wait_for(page, lambda: page.evaluate(PLAYING) is True)
     page.keyboard.press("Space")
@@ -97,8 +92,8 @@ def test_space_plays_and_the_arrows_step_one_frame(page, server):
     assert page.evaluate(PLAYING) is False
     # "?" opens the help pop-up that lists the shortcuts
     page.keyboard.press("?")
-    wait_for(page, lambda: page.evaluate(MODAL_SHOWN))
-    assert page.locator("#pn-Modal").get_by_text("Keyboard shortcuts").count() == 1
+    wait_for(page, lambda: page.locator("dialog.sph1d-help[open]").count() == 1)
+    assert page.locator("dialog.sph1d-help").get_by_text("Keyboard shortcuts").count() == 1
     assert_clean(page)
 
 
@@ -150,5 +145,5 @@ def test_the_dark_switch_keeps_the_settings_and_switches_back(page, server):
     wait_for(page, lambda: "theme=default" in page.url)
     wait_idle(page)
     assert _luminance(page.evaluate(BACKGROUND)) > 0.8
-    assert page.evaluate(CONTROL, "alpha_rho") == 0.5
+    wait_for(page, lambda: page.evaluate(CONTROL, "alpha_rho") == 0.5)
     assert_clean(page)
