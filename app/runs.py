@@ -118,11 +118,16 @@ class RunControl:
         rec.follow(self._wake)
         if rec.chunks or rec.finished:
             self.flush()
-        elif self.doc is not None and self.player.ready:
-            self.doc.add_timeout_callback(lambda: self._say_waiting(r, rec), QUIET_MS)
+        elif self.doc is not None and self.doc.session_context is not None and self.player.ready \
+                and r.name == "main":
+            # the callback holds the run's id, not the record: Bokeh's session callbacks are
+            # freed by the cyclic collector only, and a record is ~5 MB of frames
+            run_id = rec.run_id
+            self.doc.add_timeout_callback(lambda: self._say_waiting(r, run_id), QUIET_MS)
 
-    def _say_waiting(self, r, rec):
-        if r.next is not rec or rec.chunks or rec.finished or r.name != "main":
+    def _say_waiting(self, r, run_id):
+        rec = r.next
+        if rec is None or rec.run_id != run_id or rec.chunks or rec.finished:
             return
         ahead = self.gate.ahead_of(rec.ticket)
         text = (f"run {rec.run_id} waits for a free core: {ahead} run{'s' if ahead != 1 else ''} ahead"
@@ -147,7 +152,12 @@ class RunControl:
     def _flush_scheduled(self):
         with self._lock:
             self._scheduled = False
-        self.flush()
+        # as the session's own document, Panel sends the player's messages at once (else it
+        # queues each in another next-tick callback, which holds the message's ~0.1 MB of
+        # frames until the cyclic collector runs)
+        from panel.io.state import set_curdoc
+        with set_curdoc(self.doc):
+            self.flush()
 
     def flush(self):
         """Send the page what it lacks of each role's record (on the session's loop)."""

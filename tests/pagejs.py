@@ -113,3 +113,14 @@ def assert_clean(page):
     other = [e for e in page.errors if not e.startswith("Failed to load resource")]
     assert other == [], other
     assert len(page.errors) <= len(page.blocked), page.errors
+
+
+def assert_same_run(shown, want):
+    """The page's values (a profile's column) are the server's run's, to the 16 bits the
+    page is sent them in (app.wire: half a step of the chunk's range; a step here, since
+    the chunk's range may be a little wider than this frame's)."""
+    import numpy as np
+    shown, want = np.asarray(shown, dtype=float), np.asarray(want, dtype=float)
+    assert shown.shape == want.shape
+    span = max(want.max() - want.min(), 1e-12)
+    assert np.abs(shown - want).max() <= 2 * span / 65535, np.abs(shown - want).max()

@@ -6,7 +6,8 @@ import time
 
 import numpy as np
 import pytest
-from pagejs import CONTROL, assert_clean, at_end, open_page, profile, set_control, status, wait_for
+from pagejs import (CONTROL, assert_clean, assert_same_run, at_end, open_page, player, profile, set_control,
+                    status, wait_for)
 
 import solver
 from app.serving.server import SESSION_LIFETIME_MS
@@ -58,7 +59,7 @@ def test_ten_concurrent_sessions_each_see_only_their_own_runs(context, guarded, 
         shown = profile(page)
         assert len(shown["x"]) == cfg.n_particles  # this session's particles, no one else's
         assert page.evaluate(CONTROL, "alpha_rho") == pytest.approx(alphas[k])
-        np.testing.assert_allclose(shown["p"], final.p, rtol=1e-9, atol=1e-12)  # its own run, to the end
+        assert_same_run(shown["p"], final.p)  # its own run, to the end
         assert_clean(page)
     where = f"server on CPU {served.proc.cpus}" if served.proc.cpus else "server and browsers sharing the CPUs"
     for name, probe in (("opening the pages", opening), ("running", running)):
@@ -89,12 +90,18 @@ def test_200_runs_in_one_session_keep_memory_flat(context, guarded, served):
     wait_for(page, lambda: _run_id(page))
 
     def one_run(alpha):
-        last = _run_id(page)
+        """A new value, and its run on the page (a new one, or the process's stored run
+        of that value: alpha_rho = 0.3 is the stored test case's)."""
+        last = player(page)["runs"]["main"]["run"]
         assert set_control(page, "alpha_rho", alpha)
-        wait_for(page, lambda: (_run_id(page) or 0) > last, timeout=30, step=0.02)
+        wait_for(page, lambda: (lambda m: m["run"] != last and m["done"])(player(page)["runs"]["main"]),
+                 timeout=30, step=0.02)
 
     for k in range(10):  # warm: caches, pools and the first frames exist
         one_run(round(0.5 + 0.01 * k, 2))
+    # the page pool fills while the page plays in its browser (app.serving.pool): 50 pages
+    # of ~3 MB, which are not this session's runs
+    served.wait_pool_full()
     start = served.rss_mb()
     for k in range(200):
         one_run(round(0.01 * (k % 100) + (1.0 if k >= 100 else 0.0), 2))
@@ -112,9 +119,15 @@ def test_a_session_closed_mid_run_leaves_nothing_running(context, guarded, serve
     # ~20 s of solver work: 4,400 particles, 75,000 steps (the run starts with the session,
     # while the browser loads the page, so it must outlast the page load)
     open_page(page, f"{served.url}/explorer?preset=al-glass-al&n_per_length=4000&dt=1e-05")
-    wait_for(page, lambda: "running: t = " in status(page), timeout=60, step=0.05)
+    wait_for(page, lambda: "computing run" in status(page), timeout=60, step=0.05)
     assert served.threads() > baseline
     page.close()
+    # the run stops when the page leaves, not when its session is destroyed (LIFE s later)
+    time.sleep(1.5)
+    cpu0 = served.cpu_seconds()
+    time.sleep(1.0)
+    busy = served.cpu_seconds() - cpu0
+    assert busy < 0.2, f"the server used {busy:.2f} s of CPU per second after the page left"
     after = served.settle_threads(baseline, timeout=LIFE + 20)
     assert after == baseline
     cpu0 = served.cpu_seconds()

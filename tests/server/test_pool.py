@@ -13,7 +13,7 @@ import time
 
 import numpy as np
 import pytest
-from pagejs import assert_clean, at_end, open_page, profile, set_control, status, wait_for
+from pagejs import assert_clean, assert_same_run, at_end, open_page, profile, set_control, status, wait_for
 
 import solver
 import visitors
@@ -157,14 +157,14 @@ def test_a_pooled_page_plays_its_run_to_the_end_in_chromium(pooled, page):
     final = solver.simulate(cfg, keep_frames=False).final
     shown = profile(page)
     assert len(shown["x"]) == cfg.n_particles
-    np.testing.assert_allclose(shown["p"], final.p, rtol=1e-9, atol=1e-12)
+    assert_same_run(shown["p"], final.p)
     # its controls reach its own session: a new alpha_rho is a new run, played to the end
     before = status(page)
     assert set_control(page, "alpha_rho", 0.5)
     wait_for(page, lambda: status(page) != before and "done" in status(page)
              and at_end(page, "t = 0.7500"), timeout=120)
     final = solver.simulate(dataclasses.replace(cfg, alpha_rho=0.5), keep_frames=False).final
-    np.testing.assert_allclose(profile(page)["p"], final.p, rtol=1e-9, atol=1e-12)
+    assert_same_run(profile(page)["p"], final.p)
     assert_clean(page)
     # its stylesheets are this server's: the document its websocket got, serialised at
     # build (app.snapshot), had Panel's rewrite of their URLs done (app.pool.patch_css);

@@ -15,7 +15,7 @@ import time
 
 import numpy as np
 import pytest
-from pagejs import assert_clean, at_end, open_page, profile, status, wait_for
+from pagejs import assert_clean, assert_same_run, at_end, open_page, profile, status, wait_for
 
 import solver
 from app.serving import cluster as cluster_mod
@@ -212,7 +212,7 @@ def test_six_browsers_play_their_own_runs_to_the_end_amid_the_room(cluster, cont
         final = solver.simulate(cfg, keep_frames=False).final
         shown = profile(page)
         assert len(shown["x"]) == cfg.n_particles
-        np.testing.assert_allclose(shown["p"], final.p, rtol=1e-9, atol=1e-12)  # its own run, to the end
+        assert_same_run(shown["p"], final.p)  # its own run, to the end
         assert_clean(page)
         page.close()
 

@@ -45,6 +45,7 @@ class Visit:
     ws_upstream: str | None = None  # ... and which one took its websocket
     error: str | None = None
     socket: object = None  # kept open until close(): a visitor stays on the page
+    channel: tuple = None  # (connection, protocol, next_message) of the open websocket
     document: dict | None = None  # the document's JSON and buffers (visit(keep_document=True))
 
     @property
@@ -108,6 +109,7 @@ async def _pull_document(ws_url, token, visit, cookie=None, timeout=60.0, keep=F
     if keep:
         visit.document = {"doc": reply.content.get("doc", {}), "buffers": [bytes(b.data) for b in reply.buffers]}
     visit.socket = sock
+    visit.channel = (conn, protocol, next_message)  # what a student (tests/support/students.py) talks through
 
 
 async def visit(base_url, path="/explorer", query="", timeout=60.0, keep_document=False):

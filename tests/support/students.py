@@ -1,0 +1,170 @@
+"""Simulated students: visitors (visitors.py) who then use the page as its browser
+does, over its websocket, with Bokeh's protocol: the player's hello, then a control
+moved every few seconds (the form's message, app.controls), and what comes back.
+
+A student records, per move, when the page's player got the new run's first frames
+(its "run" message) and how that run ended (its "done"), and every message and byte
+the server sent: what a class costs the server and the classroom's network, without
+a browser per student (the class benchmark and test add one real chromium)."""
+
+import asyncio
+import time
+from dataclasses import dataclass, field
+
+import visitors
+
+
+def _plain(value):
+    """Bokeh's serialised values (maps, bytes references) as plain Python."""
+    if isinstance(value, dict):
+        if value.get("type") == "map":
+            return {k: _plain(v) for k, v in value.get("entries", [])}
+        if value.get("type") == "bytes":
+            return b""
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_plain(v) for v in value]
+    return value
+
+
+def _component_ids(doc):
+    """(player id, form id, the first run the page holds) from a pulled document."""
+    found = {}
+
+    def walk(obj):
+        if isinstance(obj, dict):
+            attrs = obj.get("attributes", {}) if obj.get("type") == "object" else {}
+            esm = attrs.get("esm")
+            if isinstance(esm, str):
+                if "sph1d-player" in esm:
+                    found["player"] = obj["id"]
+                elif "sph1d-form" in esm:
+                    found["form"] = obj["id"]
+            if "initial" in attrs and "targets" in attrs:
+                runs = [m for m in _plain(attrs["initial"]) if isinstance(m, dict) and m.get("role") == "main"]
+                found["initial"] = runs[0]["run"] if runs else None
+            for v in obj.values():
+                walk(v)
+        elif isinstance(obj, list):
+            for v in obj:
+                walk(v)
+
+    walk(doc)
+    return found.get("player"), found.get("form"), found.get("initial")
+
+
+@dataclass
+class Move:
+    value: float
+    sent: float
+    run: int | None = None  # the run the page was sent for it
+    first_at: float | None = None  # when its first frames came
+    status: str | None = None  # how that run ended
+
+
+@dataclass
+class Student:
+    visit: object
+    moves: list = field(default_factory=list)
+    messages: int = 0
+    bytes: int = 0
+    error: str | None = None
+    done: dict = field(default_factory=dict)  # run id -> status
+
+    @property
+    def latencies(self):
+        return [m.first_at - m.sent for m in self.moves if m.first_at is not None]
+
+    def lost(self):
+        """Moves whose run neither ended well nor was superseded by a later move's."""
+        out = []
+        for k, m in enumerate(self.moves):
+            if m.status == "done":
+                continue
+            later = any(n.run is not None for n in self.moves[k + 1:])
+            if not later:
+                out.append(m)
+        return out
+
+
+async def _patch(conn, event):
+    """Send ``event`` as the page's own PATCH-DOC message (what BokehJS sends for a
+    component's ``send_msg``)."""
+    from bokeh.protocol.messages.patch_doc import patch_doc
+    await patch_doc(patch_doc.create_header(), {}, {"events": [event]}).send(conn)
+
+
+def _map(d):
+    """A plain dict as Bokeh's serialised map."""
+    return {"type": "map", "entries": [[k, _map(v) if isinstance(v, dict) else v] for k, v in d.items()]}
+
+
+async def student(base_url, name, values, every, query="", timeout=60.0):
+    """A visitor who opens the page, says hello as its player does, then sets control
+    ``name`` to each of ``values``, one every ``every`` seconds, and stays ``every``
+    seconds after the last; returns the Student."""
+    v = await visitors.visit(base_url, query=query, timeout=timeout, keep_document=True)
+    st = Student(v)
+    if v.error is not None:
+        st.error = v.error
+        return st
+    player, form, initial = _component_ids(v.document["doc"])
+    v.document = None  # not kept: a class's documents are ~100 MB
+    if player is None or form is None:
+        st.error = "no player or form in the page"
+        return st
+    _, _, next_message = v.channel
+    runs_seen = {initial} if initial else set()
+
+    async def read():
+        while True:
+            msg = await next_message()
+            st.messages += 1
+            st.bytes += sum(len(b.data) for b in msg.buffers) + len(str(msg.content))
+            if msg.msgtype != "PATCH-DOC":
+                continue
+            for ev in msg.content.get("events", []):
+                if ev.get("kind") != "MessageSent":
+                    continue
+                values_ = _plain(ev.get("msg_data", {}).get("values", {}))
+                if values_.get("model", {}).get("id") != player:
+                    continue
+                data = values_.get("data", {})
+                kind, run = data.get("kind"), data.get("run")
+                if kind == "run" and run not in runs_seen:
+                    runs_seen.add(run)
+                    pending = [m for m in st.moves if m.run is None]
+                    if pending:  # the newest move without a run: the run is the last value asked for
+                        for m in pending:
+                            m.run = run
+                        pending[-1].first_at = time.perf_counter()
+                if isinstance(data.get("done"), dict):
+                    st.done[run] = data["done"].get("status")
+                    for m in st.moves:
+                        if m.run == run:
+                            m.status = st.done[run]
+
+    reader = asyncio.ensure_future(read())
+    try:
+        await _patch(v.channel[0], _hello(player, initial))
+        for k, value in enumerate(values):
+            st.moves.append(Move(value, time.perf_counter()))
+            await _patch(v.channel[0], _event(form, {"name": name, "value": value, "seq": k + 1, "live": False}))
+            await asyncio.sleep(every)
+    except Exception as exc:
+        st.error = f"{type(exc).__name__}: {exc}"
+    finally:
+        reader.cancel()
+    if reader.done() and not reader.cancelled() and reader.exception() is not None:
+        st.error = st.error or f"{type(reader.exception()).__name__}: {reader.exception()}"
+    return st
+
+
+def _event(model_id, data):
+    return {"kind": "MessageSent", "msg_type": "bokeh_event",
+            "msg_data": {"type": "event", "name": "data_event",
+                         "values": {"type": "map", "entries": [["model", {"id": model_id}], ["data", _map(data)]]}}}
+
+
+def _hello(player, initial):
+    return _event(player, {"hello": {"main": initial, "twin": None, "ref": None}})
