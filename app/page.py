@@ -104,8 +104,7 @@ def _tabs(explorer):
                          "(the paper's Figs. 6-8 by default)."),
         pick, pn.Row(go, pn.pane.Str(explorer.param.compare_status)), *live.compare_panes,
         sizing_mode="stretch_width")
-    readouts = ReadoutsView(html=explorer.readouts, sizing_mode="stretch_width",
-                            css_classes=["sph1d-readouts-pane"])
+    readouts = ReadoutsView(sizing_mode="stretch_width", css_classes=["sph1d-readouts-pane"])
     study = pn.Column(sizing_mode="stretch_width")
     tabs = pn.Tabs(("Wave readouts", readouts), ("x-t diagram", live.xt.pane), ("Compare", compare_block),
                    ("Study", study), sizing_mode="stretch_width", css_classes=["sph1d-tabs"])

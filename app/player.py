@@ -141,16 +141,16 @@ export function render({ model }) {
 
 
 class ReadoutsView(JSComponent):
-    """The wave readouts of the run on screen: the player hands them over as the run ends."""
-
-    html = param.String(default="", doc="the readouts of the page's first run (HTML)")
+    """The wave readouts of the run on screen: the player hands them over with the run's
+    end (its "done" message, also in the page's first messages), in the page itself."""
 
     _esm = """
 export function render({ model }) {
   const box = document.createElement("div")
   box.className = "sph1d-readouts-box"
-  box.innerHTML = window.__sph1d_readouts != null ? window.__sph1d_readouts : model.html
+  box.innerHTML = window.__sph1d_readouts || ""
   window.addEventListener("sph1d-readouts", (e) => { box.innerHTML = e.detail })
   return box
 }
 """
+    _stylesheets = [":host { display: block; max-width: 100%; overflow-x: auto; }"]

@@ -49,7 +49,7 @@ def _visit(url, query="", keep_document=False):
 
 #: what Panel's Location takes from the request of a page built for it; a pooled page's
 #: has the query only (its browser sends the rest once it shows the page)
-_REQUEST_FIELDS = ("hostname", "href", "pathname", "port", "protocol")
+_REQUEST_FIELDS = ("hostname", "href", "pathname", "port", "protocol", "search")
 
 
 def _as_seen(document, extra=""):
