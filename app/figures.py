@@ -16,7 +16,7 @@ has a fixed range per configuration (``axis_ranges``) so the axes stay still.
 
 import numpy as np
 from bokeh.models import (ColorBar, ColumnDataSource, HoverTool, Legend, LegendItem, Line, LinearColorMapper,
-                          Range1d, Scatter, Span)
+                          Range1d, Scatter, Segment, Span)
 from bokeh.palettes import RdBu11
 from bokeh.plotting import figure
 
@@ -93,19 +93,22 @@ def _line(fig, source, x, y, level="glyph", **visuals):
 
 def profile_figure(quantity, ranges, particles, n_interfaces, ref_profile, x_range=None, height=245):
     """One quantity against x: the particles coloured by material (their ``color``
-    column), the interfaces as dashed vertical lines (Spans, which the player moves),
-    the reference as a black line. Returns (figure, reference renderer, interface spans).
+    column), the interfaces as dashed vertical segments (a source of their own, which
+    the player writes: x at the interface, y from the bottom to the top of the axis in
+    view), the reference as a black line. Returns (figure, reference renderer,
+    interfaces source).
 
-    The particles and the spans are on the overlay layer (``LIVE``); the reference line
-    is not: Bokeh clips glyphs to the plot's frame only below that layer (markers
-    outside the frame are masked, a line is not), and zoomed in it would cross the axes.
-    With the reference shown, a frame repaints the whole figure."""
+    The particles and the interfaces are on the overlay layer (``LIVE``), where Bokeh
+    does not clip to the plot's frame but draws only the markers and segments that
+    fall in it (a segment spanning the axis in view stays inside it); the reference
+    line is not: a line is drawn whole, and zoomed in it would cross the axes. With the
+    reference shown, a frame repaints the whole figure. (Spans, the first choice for the
+    interfaces, read their colours from the page's CSS on every paint: 20% of a frame.)"""
     label = QUANTITIES[quantity]
     fig = _figure(label, x_range or Range1d(*ranges["x"]), Range1d(*ranges[quantity]), X_LABEL, label, height)
-    spans = [Span(location=None, dimension="height", line_color="#555555", line_dash="dashed", line_width=1,
-                  level=LIVE) for _ in range(n_interfaces)]
-    for span in spans:
-        fig.add_layout(span)
+    interfaces = ColumnDataSource({k: np.zeros(0) for k in ("x0", "x1", "y0", "y1")})
+    fig.add_glyph(interfaces, Segment(x0="x0", y0="y0", x1="x1", y1="y1", line_color="#555555",
+                                      line_dash="dashed", line_width=1), level=LIVE)
     ref = _line(fig, ref_profile, "x", "ref_" + quantity, line_color="black", line_width=1.2, line_alpha=0.8)
     points = fig.add_glyph(particles, Scatter(x="x", y=quantity, size=3.5, fill_color={"field": "color"},
                                               line_color=None), level=LIVE)
@@ -114,7 +117,13 @@ def profile_figure(quantity, ranges, particles, n_interfaces, ref_profile, x_ran
     fig.add_tools(HoverTool(renderers=[points], tooltips=[
         ("x", "@x{0.0000}"), (quantity, f"@{quantity}{{0.0000}}"), ("material", "@material"),
         *[(d, f"@{d}{{0.0000}}") for d in others]]))
-    return fig, ref, spans
+    return fig, ref, interfaces
+
+
+def interface_columns(x, y_range):
+    """The interfaces source's columns: a vertical segment at each x over ``y_range``."""
+    x = np.asarray(x, dtype=float)
+    return {"x0": x, "x1": x, "y0": np.full(x.size, float(y_range[0])), "y1": np.full(x.size, float(y_range[1]))}
 
 
 def interface_positions(frame, counts):

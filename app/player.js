@@ -73,7 +73,8 @@ export function render({ model, view }) {
   const doc = view.model.document
   const T = model.targets
   const get = (name) => (T[name] ? doc.get_model_by_id(T[name]) : null)
-  const spans = (name) => (T[name] || []).map((ids) => ids.map((id) => doc.get_model_by_id(id)))
+  // [interfaces source, the y range of its figure] per profile figure
+  const lines = (name) => (T[name] || []).map(([source, range]) => [doc.get_model_by_id(source), doc.get_model_by_id(range)])
   const quiet = {sync: false, check_eq: false}
   const runs = {main: null, twin: null, ref: null}
   let t = model.time, playing = true, speed = model.speeds.normal, last = null, shown = -1
@@ -157,21 +158,39 @@ export function render({ model, view }) {
     const data = {x: slice(run, "x", k), rho: slice(run, "rho", k), p: slice(run, "p", k),
                   u: slice(run, "u", k), ...run.constant}
     source.setv({data}, quiet)
-    const x = slice(run, "x", k), ends = run.meta.ends
-    for (const fig of interfaces) {
-      fig.forEach((span, j) => { if (span) span.setv({location: j < ends.length ? 0.5 * (x[ends[j] - 1] + x[ends[j]]) : null}, quiet) })
+    const x = slice(run, "x", k), ends = run.meta.ends, xs = new Float64Array(ends.length)
+    ends.forEach((e, j) => { xs[j] = 0.5 * (x[e - 1] + x[e]) })
+    for (const [lines_source, range] of interfaces) {
+      if (!lines_source || !range) continue
+      // from the bottom to the top of the axis in view: the segments stay inside the frame
+      const y0 = xs.map(() => range.start), y1 = xs.map(() => range.end)
+      lines_source.setv({data: {x0: xs, x1: xs, y0, y1}}, quiet)
     }
   }
+
+  // the time and the slider while playing: ~8 times a second, not every frame (a DOM change
+  // makes Bokeh's next paint recompute the page's styles, for every CSS lookup it makes:
+  // 28 frames per second against 18 on one of this machine's cores); at rest, at once
+  let labelled = 0
+  function label(value, now = false) {
+    const at = performance.now()
+    if (!now && playing && at - labelled < 120) { pendingLabel = value; return }
+    labelled = at
+    pendingLabel = null
+    time.textContent = fmt(value)
+    scrub.value = value
+  }
+  let pendingLabel = null
 
   function draw() {
     const main = runs.main
     const k = frameAt(main, t)
     if (k < 0) return
     if (k !== shown || dirty) {
-      writeParticles(get("particles"), main, k, spans("interfaces"))
+      writeParticles(get("particles"), main, k, lines("interfaces"))
       const twin = runs.twin
       const j = frameAt(twin, main.t[k])
-      if (j >= 0) writeParticles(get("twin_particles"), twin, j, spans("twin_interfaces"))
+      if (j >= 0) writeParticles(get("twin_particles"), twin, j, lines("twin_interfaces"))
       const ref = runs.ref
       const r = frameAt(ref, main.t[k])
       if (r >= 0 && get("ref_profile")) {
@@ -180,8 +199,7 @@ export function render({ model, view }) {
       }
       const head = get("playhead")
       if (head) head.setv({location: main.t[k]}, quiet)
-      time.textContent = fmt(main.t[k])
-      scrub.value = main.t[k]
+      label(main.t[k])
       if (shown === -1) note("drawn", main.id)
       shown = k
       draws += 1
@@ -202,7 +220,11 @@ export function render({ model, view }) {
     last = now
     draw()
     if (playing || dirty) requestAnimationFrame(frame)
-    else { looping = false; last = null }
+    else {
+      looping = false
+      last = null
+      if (pendingLabel !== null) label(pendingLabel, true)
+    }
   }
   function kick() {
     if (!looping) { looping = true; last = null; requestAnimationFrame(frame) }

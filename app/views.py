@@ -37,13 +37,13 @@ class Figures:
         self.n_interfaces = len(cfg.bodies) - 1
         self.particles = ColumnDataSource(figures.empty_columns())
         self.ref_profile = ColumnDataSource({k: np.zeros(0) for k in ("x", "ref_rho", "ref_p", "ref_u")})
-        self.figures, self.ref_renderers, self.spans = {}, [], []
+        self.figures, self.ref_renderers, self.interfaces = {}, [], []
         for q in QUANTITIES:
             x_range = self.figures["rho"].x_range if self.figures else None
-            self.figures[q], ref, spans = figures.profile_figure(q, ranges, self.particles, self.n_interfaces,
+            self.figures[q], ref, lines = figures.profile_figure(q, ranges, self.particles, self.n_interfaces,
                                                                  self.ref_profile, x_range=x_range)
             self.ref_renderers.append(ref)
-            self.spans.append(spans)
+            self.interfaces.append(lines)
         self.ref_gauges = ColumnDataSource({"t": np.zeros(0), **{"ref_" + g: np.zeros(0) for g in cfg.gauge_names}})
         self.gauge_figure, self.gauges, refs, self.playhead = figures.gauge_figure(cfg.gauge_names, ranges,
                                                                                   self.ref_gauges)
@@ -69,9 +69,10 @@ class Figures:
         """The ids of the models the player writes (app/player.js)."""
         ids = {"particles": self.particles.id, "ref_profile": self.ref_profile.id, "gauges": self.gauges.id,
                "ref_gauges": self.ref_gauges.id, "playhead": self.playhead.id,
-               "interfaces": [[s.id for s in spans] for spans in self.spans]}
+               "interfaces": [[src.id, fig.y_range.id] for src, fig in zip(self.interfaces, self.figures.values())]}
         if self.twin_figure is not None:
-            ids.update(twin_particles=self.twin_particles.id, twin_interfaces=[[s.id for s in self._twin_spans]])
+            ids.update(twin_particles=self.twin_particles.id,
+                       twin_interfaces=[[self._twin_interfaces.id, self.twin_figure.y_range.id]])
         return ids
 
     # ----- built on demand ------------------------------------------------------
@@ -80,7 +81,7 @@ class Figures:
         if self.twin_figure is not None:
             return self.twin_figure
         self.twin_particles = ColumnDataSource(figures.empty_columns())
-        self.twin_figure, ref, self._twin_spans = figures.profile_figure(
+        self.twin_figure, ref, self._twin_interfaces = figures.profile_figure(
             "p", self._ranges, self.twin_particles, self.n_interfaces, self.ref_profile, height=360)
         self.ref_renderers.append(ref)
         self.twin_pane.object = self.twin_figure
@@ -128,9 +129,8 @@ class Figures:
         """A frame in the page's document (its first frame, drawn before the player runs)."""
         self.particles.data = figures.profile_columns(frame, labels, colors, layers)
         x = figures.interface_positions(frame, counts)
-        for spans in self.spans:
-            for span, loc in zip(spans, x):
-                span.location = float(loc)
+        for src, fig in zip(self.interfaces, self.figures.values()):
+            src.data = figures.interface_columns(x, (fig.y_range.start, fig.y_range.end))
 
     # ----- reference, x-t, compare ----------------------------------------------
     def set_twin_visible(self, visible):

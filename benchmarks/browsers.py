@@ -1,10 +1,19 @@
 """The benchmarks' chromium: Debian's, headless, and pages that may only reach this machine."""
 
+import os
+import shutil
 
-def launch(playwright):
-    """Debian's /usr/bin/chromium as the benchmarks run it (no GPU: this machine has none)."""
-    return playwright.chromium.launch(executable_path="/usr/bin/chromium",
-                                      args=["--no-sandbox", "--disable-gpu", "--disable-background-networking"])
+
+def launch(playwright, cpus=None):
+    """Debian's /usr/bin/chromium as the benchmarks run it (no GPU: this machine has none);
+    ``cpus``: CPU numbers to keep it on (taskset), away from the server under test."""
+    args = ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
+            "--disable-renderer-backgrounding", "--disable-background-timer-throttling"]
+    if cpus and shutil.which("taskset"):
+        os.environ["SPH1D_BROWSER_CPUS"] = ",".join(map(str, cpus))
+        pinned = os.path.join(os.path.dirname(__file__), "..", "tests", "bin", "chromium-pinned")
+        return playwright.chromium.launch(executable_path=os.path.abspath(pinned), args=args)
+    return playwright.chromium.launch(executable_path="/usr/bin/chromium", args=args)
 
 
 def local_only(page):

@@ -105,3 +105,13 @@ def new_probe(served):
     yield make
     for p in made:
         p.stop()
+
+
+@pytest.fixture(scope="session")
+def cluster():
+    """What `make serve` runs: nginx in front of two explorer processes (app.serving.cluster)."""
+    from app.serving.cluster import start_cluster
+    c = start_cluster(free_port(), procs=2)
+    c.served = [Served(p, p.port) for p in c.backends]
+    yield c
+    c.stop()

@@ -32,14 +32,6 @@ FIGURES = {"density ρ", "pressure p", "velocity u", "gauge velocities u(t)",
            "p-u plane: Hugoniot loci and impedance matches"}
 
 
-@pytest.fixture(scope="module")
-def cluster():
-    c = start_cluster(free_port(), procs=2)
-    c.served = [Served(p, p.port) for p in c.backends]
-    yield c
-    c.stop()
-
-
 def _crowd(url, n, within, hold=None, query=""):
     return visitors.run_crowd(url, n, within, hold=hold, query=query)
 
@@ -136,7 +128,7 @@ def test_pages_take_turns_between_the_processes_whatever_else_is_asked(cluster):
 
 def test_a_room_of_30_within_3_s_each_gets_the_whole_page(cluster):
     first = _one(visitors.visit, cluster.url)  # the page one visitor gets
-    assert first.error is None and FIGURES <= set(first.titles) and first.models > 300
+    assert first.error is None and FIGURES <= set(first.titles) and first.models > 250
     # a server that was idle a few seconds before the class came: its page pools are full
     size = pool.pages_per_process(2)
     assert [s.wait_pool_full() for s in cluster.served] == [(size, size)] * 2

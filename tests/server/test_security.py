@@ -37,19 +37,19 @@ def test_make_serve_binds_localhost_unless_told():
     make = (ROOT / "Makefile").read_text()
     assert re.search(r"^ADDRESS \?= localhost$", make, re.M)
     serve = make.split("\nserve:", 1)[1].split("\n\n", 1)[0]
-    assert "app.cluster --address $(ADDRESS) --port $(PORT)" in serve
-    assert public_origins("localhost", 5006) == ["localhost:5006"]  # what app.cluster allows unless told
+    assert "app.serving.cluster --address $(ADDRESS) --port $(PORT)" in serve
+    assert public_origins("localhost", 5006) == ["localhost:5006"]  # what app.serving.cluster allows unless told
     assert "public_origins(args.address, args.port)" in __import__("inspect").getsource(main)
 
 
 def test_nothing_from_the_browser_is_evaluated_or_opened():
     """The app never calls eval/exec/compile/__import__ or open(); the URL parser maps
     known names to typed parameters (tests/solver/test_fuzz.py fuzzes it)."""
-    # app/devserver.py starts `panel serve` for the tests and benchmarks (it reads the
-    # server's log file), app/cluster.py starts the processes and nginx of `make serve`,
-    # app/visitors.py is the load tests' client: the served app never imports them
-    tools = ("devserver.py", "cluster.py", "visitors.py")
-    served_app = [p for p in sorted((ROOT / "app").glob("*.py")) if p.name not in tools]
+    # app/serving/server.py starts `panel serve` for make serve and the tests (it reads the
+    # server's log file), app/serving/cluster.py starts the processes and nginx of `make
+    # serve`: the served app never imports them (the load tests' clients are in tests/)
+    tools = ("server.py", "cluster.py")
+    served_app = [p for p in sorted((ROOT / "app").rglob("*.py")) if p.name not in tools]
     for path in served_app:
         tree = ast.parse(path.read_text())
         calls = {n.func.id for n in ast.walk(tree) if isinstance(n, ast.Call) and isinstance(n.func, ast.Name)}

@@ -168,3 +168,56 @@ def _event(model_id, data):
 
 def _hello(player, initial):
     return _event(player, {"hello": {"main": initial, "twin": None, "ref": None}})
+
+
+def run_class(base_url, n, moves, every, name="alpha_rho", values=None, query="", arrive_within=3.0,
+              while_running=None):
+    """``n`` students arriving within ``arrive_within`` s, each making ``moves`` moves every
+    ``every`` s (``values(k, j)``: student k's j-th value; default: values no other student
+    uses), on an event loop and thread of their own; ``while_running()`` runs meanwhile in
+    the caller's thread (a chromium visitor). Returns (students, what while_running returned)."""
+    import threading
+    values = values or (lambda k, j: round(0.05 + 0.001 * (k * moves + j) + 0.0003, 4))
+
+    async def one(k):
+        await asyncio.sleep(arrive_within * k / max(1, n - 1) if n > 1 else 0.0)
+        return await student(base_url, name, [values(k, j) for j in range(moves)], every, query=query)
+
+    async def scenario():
+        sts = await asyncio.gather(*(one(k) for k in range(n)))
+        for st in sts:
+            st.visit.close()
+        await asyncio.sleep(0.2)
+        return sts
+
+    out = {}
+
+    def target():
+        try:
+            out["value"] = asyncio.run(scenario())
+        except BaseException as exc:
+            out["error"] = exc
+
+    t = threading.Thread(target=target, name="sph1d-class")
+    t.start()
+    during = while_running() if while_running is not None else None
+    t.join()
+    if "error" in out:
+        raise out["error"]
+    return out["value"], during
+
+
+def summary(students):
+    """One line: students served, failed, moves, latency median/p95/max (s), runs lost."""
+    import numpy as np
+    lat = np.array([x for s in students for x in s.latencies])
+    failed = [s.error for s in students if s.error]
+    lost = sum(len(s.lost()) for s in students)
+    moves = sum(len(s.moves) for s in students)
+    msgs = [s.messages / max(1, len(s.moves)) for s in students if s.moves]
+    mb = [s.bytes / max(1, len(s.moves)) / 1e6 for s in students if s.moves]
+    line = (f"{len(students) - len(failed)} students served, {len(failed)} failed, {moves} moves, {lost} runs lost; "
+            f"move -> first frames median {np.median(lat):.3f} s, p95 {np.percentile(lat, 95):.3f} s, "
+            f"max {lat.max():.3f} s; per move {np.mean(msgs):.1f} messages, {np.mean(mb):.3f} MB") if lat.size \
+        else f"{len(students)} students, none got a run; errors {failed[:3]}"
+    return line
