@@ -44,6 +44,15 @@ log = logging.getLogger(__name__)
 REFERENCE_CELLS = 1500  # per unit length: ~4x finer than the SPH's L1 error at n = 400, ~0.2 s a case
 
 
+def _timing(rec):
+    """Seconds from a run's request to its start (the queue at the gate), to its first
+    chunk, and to its end (for the class benchmark's diagnosis)."""
+    def since(t):
+        return None if t is None else round(t - rec.submitted, 4)
+    first = getattr(rec, "_first_chunk_at", None)
+    return {"queued": since(rec.started_at), "first": since(first), "end": since(rec.finished_at)}
+
+
 def _view_key(cfg):
     """What the figures' ranges, colours and p-u loci depend on (not alpha_rho, say)."""
     return (cfg.bodies, cfg.projectile_velocity, cfg.target_velocity, cfg.gap, cfg.n_per_length, cfg.t_end)
@@ -230,7 +239,7 @@ class Explorer(Links, Settings):
                 if rec.status == "failed":
                     self.fail(rec.error)
             self._reference_errors()
-            return {"text": text, "status": rec.status, "readouts": self.readouts}
+            return {"text": text, "status": rec.status, "readouts": self.readouts, "timing": _timing(rec)}
         if role == "ref":
             self._reference_errors()
         if rec.status == "failed":

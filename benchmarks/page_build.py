@@ -3,17 +3,19 @@
 A session's page is built on the server's event loop, one after another
 (Bokeh runs a script app's code there), so this cost, times the visitors of a
 minute, is what a class waits for. Phases, as ``panel serve`` runs them:
-- the Explorer: session state and its figures (app.state, app.live);
-- the page's layout: build_page (app.widgets);
+- the Explorer: session state, its player and its figures (app.session, app.views);
+- the page's layout: build_page (app.page);
 - Panel's get_root: the template's Bokeh models (server_doc);
 - serialising the document: what the websocket's first reply carries.
 Prints the median and the best of ``--builds`` builds, and the model count.
 ``--open N`` keeps N pages alive meanwhile (a server's open sessions), and the
-server's GC setting (app.page.tune_gc) applies unless ``--default-gc``.
+server's GC setting (app.serving.memory.tune_gc) applies unless ``--default-gc``.
 ``--bokeh-defaults`` leaves out the server's cache of Bokeh's property defaults, and
 ``--bokeh-serialise`` its serialisation of set properties only, its walk of set
 references only and its direct read of a model's theme values, ``--bokeh-diagnostics``
-Bokeh's error diagnostics, which the server turns off (app.page).
+Bokeh's error diagnostics, which the server turns off (app.serving.toolkit), and
+``--no-patches`` every toolkit patch (app.serving.toolkit.install), as on a version
+the patches do not cover.
 Run: python benchmarks/page_build.py [--builds 15] [--open 0] [--default-gc] [--bokeh-defaults]
      [--bokeh-serialise] [--bokeh-diagnostics] [--profile]
 """
@@ -35,9 +37,10 @@ import panel as pn  # noqa: E402
 from bokeh.document import Document  # noqa: E402
 from panel.io.state import set_curdoc  # noqa: E402
 
-from app.page import serve_page, speed_up_bokeh, tune_gc  # noqa: E402
+from app.page import build_page  # noqa: E402
+from app.serving.memory import tune_gc  # noqa: E402
+from app.serving.toolkit import serve_everything_locally, serve_page, speed_up_bokeh  # noqa: E402
 from app.session import Explorer  # noqa: E402
-from app.widgets import build_page  # noqa: E402
 
 PHASES = ("Explorer", "build_page", "get_root (server_doc)", "serialise (to_json)")
 
@@ -72,15 +75,18 @@ def main():
     parser.add_argument("--default-gc", action="store_true", help="Python's GC settings, not the server's")
     parser.add_argument("--profile", action="store_true", help="print the 30 costliest functions of one build")
     parser.add_argument("--bokeh-defaults", action="store_true",
-                        help="Bokeh's own default computation, without the server's cache (app.page)")
+                        help="Bokeh's own default computation, without the server's cache")
     parser.add_argument("--bokeh-diagnostics", action="store_true",
                         help="Bokeh's error diagnostics on (callback signature checks; off in the server)")
     parser.add_argument("--bokeh-serialise", action="store_true",
-                        help="Bokeh's own serialisation and model walks, which read every property (app.page)")
+                        help="Bokeh's own serialisation and model walks, which read every property")
+    parser.add_argument("--no-patches", action="store_true", help="none of app.serving.toolkit's patches")
     args = parser.parse_args()
     pn.extension(notifications=True)
-    speed_up_bokeh(defaults=not args.bokeh_defaults, serialisation=not args.bokeh_serialise,
-                   diagnostics=not args.bokeh_diagnostics)
+    if not args.no_patches:
+        serve_everything_locally()
+        speed_up_bokeh(defaults=not args.bokeh_defaults, serialisation=not args.bokeh_serialise,
+                       diagnostics=not args.bokeh_diagnostics)
     for _ in range(3):  # imports, caches, first-use costs
         build_once()
     if not args.default_gc:
@@ -93,6 +99,7 @@ def main():
     defaults = "Bokeh's own defaults" if args.bokeh_defaults else "cached Bokeh defaults"
     defaults += ", Bokeh's serialisation and walks" if args.bokeh_serialise else ", set properties serialised and walked"
     defaults += ", Bokeh's error diagnostics" if args.bokeh_diagnostics else ", no error diagnostics"
+    defaults = "no toolkit patches" if args.no_patches else defaults
     print(f"one page, {args.builds} builds after 3 warm-up builds, {args.open} pages open, {gc_text}, "
           f"{defaults} ({runs[0][1]} Bokeh models):")
     for k, name in enumerate(PHASES):

@@ -35,7 +35,7 @@ import time
 from pathlib import Path
 
 from . import pool
-from .server import await_liveness, free_port, serve_args, start_server, stop_server
+from .server import await_liveness, free_port, serve_args, start_server, stop_server, wait_pool_full
 
 COOKIE = "sph1d_replica"
 
@@ -281,6 +281,13 @@ def start_cluster(port, procs=None, address="127.0.0.1", origins=None, cpus=None
     raise RuntimeError(why)
 
 
+def wait_ready_for_class(cluster, timeout=600.0):
+    """Wait until every process's page pool is full (app.serving.pool): the server can take
+    a class arriving in the same minute. Returns the pages ready."""
+    states = [wait_pool_full(proc, timeout) for proc in cluster.backends]
+    return sum(s[0] for s in states if s)
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="python -m app.serving.cluster", description=__doc__.splitlines()[0])
     parser.add_argument("--port", type=int, default=5006)
@@ -309,9 +316,14 @@ def main(argv=None):
                                env={**os.environ, "PYTHONMALLOC": os.environ.get("PYTHONMALLOC", "malloc")})
     procs = args.procs or len(os.sched_getaffinity(0))
     print(f"starting {procs} explorer processes (each warms up, ~10 s) and nginx ...", flush=True)
+    t0 = time.perf_counter()
     cluster = start_cluster(args.port, procs, address=args.address, origins=origins)
-    print(f"sph1d explorer: http://{args.address}:{args.port}/explorer  "
-          f"({procs} processes behind nginx; Ctrl-C stops)", flush=True)
+    url = f"http://{args.address}:{args.port}/explorer"
+    print(f"sph1d explorer: {url}  ({procs} processes behind nginx; Ctrl-C stops)", flush=True)
+    print("  it serves now; its pages for a class are being built ahead ...", flush=True)
+    ready = wait_ready_for_class(cluster)
+    print(f"ready for a class: {ready} pages built ahead, {time.perf_counter() - t0:.0f} s after the start",
+          flush=True)
     stop = []
     signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
     try:

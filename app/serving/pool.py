@@ -163,8 +163,10 @@ class PagePool:
         if quiet < IDLE_S:
             self.schedule(IDLE_S - quiet + 0.05)
             return
-        if now - self._due > LATE_S or self._closed_pages_pending():
-            # the loop still serves the last visitors, or closed pages are not freed yet
+        if now - self._due > LATE_S or self._closed_pages_pending() or self._runs_computing():
+            # the loop still serves the last visitors, closed pages are not freed yet, or
+            # runs compute: a build (~0.2 s of the loop, at a higher priority than the runs'
+            # threads) would delay their first frames and their messages
             self.schedule(0.5)
             return
         try:
@@ -179,6 +181,12 @@ class PagePool:
         log.info("page pool: %d of %d ready (%d built, %d handed out)",
                  len(self.docs), self.size, self.built, self.served)
         self.schedule(GAP_S)
+
+    @staticmethod
+    def _runs_computing():
+        from .compute import GATE
+        computing, interactive, _ = GATE.state()
+        return computing > 0 or interactive > 0
 
     def _closed_pages_pending(self):
         from .memory import release_pending

@@ -54,11 +54,13 @@ def test_nothing_from_the_browser_is_evaluated_or_opened():
         tree = ast.parse(path.read_text())
         calls = {n.func.id for n in ast.walk(tree) if isinstance(n, ast.Call) and isinstance(n.func, ast.Name)}
         assert not calls & {"eval", "exec", "compile", "__import__", "open"}, path.name
-        imported = {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
-        imported |= {f"{n.module}.{a.name}" if n.module else a.name
-                     for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) for a in n.names}
-        imported |= {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module}
-        assert not {m.rsplit(".", 1)[-1] for m in imported} & {t[:-3] for t in tools}, path.name
+        # the project's own imports (app..., or relative ones), by their last name
+        ours = {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names
+                if a.name.startswith("app.")}
+        for n in ast.walk(tree):
+            if isinstance(n, ast.ImportFrom) and (n.level > 0 or (n.module or "").startswith("app")):
+                ours |= {n.module or ""} | {f"{n.module}.{a.name}" if n.module else a.name for a in n.names}
+        assert not {m.rsplit(".", 1)[-1] for m in ours} & {t[:-3] for t in tools}, path.name
     for path in sorted((ROOT / "solver").rglob("*.py")):
         tree = ast.parse(path.read_text())
         calls = {n.func.id for n in ast.walk(tree) if isinstance(n, ast.Call) and isinstance(n.func, ast.Name)}

@@ -60,6 +60,7 @@ class Move:
     run: int | None = None  # the run the page was sent for it
     first_at: float | None = None  # when its first frames came
     status: str | None = None  # how that run ended
+    timing: dict | None = None  # the server's: seconds to the run's start, its first chunk, its end
 
 
 @dataclass
@@ -142,7 +143,7 @@ async def student(base_url, name, values, every, query="", timeout=60.0):
                     st.done[run] = data["done"].get("status")
                     for m in st.moves:
                         if m.run == run:
-                            m.status = st.done[run]
+                            m.status, m.timing = st.done[run], data["done"].get("timing")
 
     reader = asyncio.ensure_future(read())
     try:
