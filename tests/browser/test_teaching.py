@@ -44,6 +44,14 @@ def test_the_page_fits_the_screen(browser, guarded, server, tmp_path, width, hei
         assert regions["main"][0] <= regions["main"][1] + 1, regions
         if width == 390:
             assert len(lefts) == 1  # one column
+            # the wave readouts' tables scroll inside their own box, not the page: open the tab
+            page.get_by_text("Wave readouts", exact=True).click()
+            box = page.locator(".sph1d-readouts").first
+            wait_for(page, lambda: "interface 1|2" in box.inner_text())
+            inner = box.evaluate("(el) => [el.scrollWidth, el.clientWidth, el.getBoundingClientRect().right, "
+                                 "getComputedStyle(el).overflowX]")
+            # wider than the phone, in a box of its own that scrolls sideways: nothing cut off
+            assert inner[1] <= width and inner[2] <= width + 0.5 and inner[0] > inner[1] and inner[3] == "auto", inner
             # the plots first: the density profile starts on the first screen, above the controls
             assert figs["density ρ"][1] < height and figs["gauge velocities u(t)"][1] < regions["sidebar_top"], \
                 (figs, regions)

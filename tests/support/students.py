@@ -100,10 +100,11 @@ def _map(d):
     return {"type": "map", "entries": [[k, _map(v) if isinstance(v, dict) else v] for k, v in d.items()]}
 
 
-async def student(base_url, name, values, every, query="", timeout=60.0):
+async def student(base_url, name, values, every, query="", timeout=60.0, wait_last=60.0):
     """A visitor who opens the page, says hello as its player does, then sets control
     ``name`` to each of ``values``, one every ``every`` seconds, and stays ``every``
-    seconds after the last; returns the Student."""
+    seconds after the last, and until that last run has ended (``wait_last`` s at most);
+    returns the Student."""
     v = await visitors.visit(base_url, query=query, timeout=timeout, keep_document=True)
     st = Student(v)
     if v.error is not None:
@@ -152,6 +153,9 @@ async def student(base_url, name, values, every, query="", timeout=60.0):
             st.moves.append(Move(value, time.perf_counter()))
             await _patch(v.channel[0], _event(form, {"name": name, "value": value, "seq": k + 1, "live": False}))
             await asyncio.sleep(every)
+        end = time.perf_counter() + wait_last
+        while st.moves and st.moves[-1].status is None and time.perf_counter() < end:
+            await asyncio.sleep(0.1)  # the last run: to its end, however crowded the server
     except Exception as exc:
         st.error = f"{type(exc).__name__}: {exc}"
     finally:
