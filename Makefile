@@ -8,7 +8,7 @@ PORT ?= 5006
 ADDRESS ?= localhost
 export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba-cache
 
-.PHONY: serve test test-fast test-panel110 chromium nginx bench screenshot clean
+.PHONY: serve test check test-fast test-panel110 chromium nginx bench screenshot clean
 
 $(STAMP): pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -16,7 +16,7 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e ".[all,test]"
 	@touch $(STAMP)
 
-# one explorer process per core behind nginx (app/cluster.py; without nginx: one process)
+# one explorer process per core behind nginx (app/serving/cluster.py; without nginx: one process)
 serve: $(STAMP)
 	@bash scripts/ensure-nginx || true
 	$(BIN)/python -m app.serving.cluster --address $(ADDRESS) --port $(PORT)
@@ -30,6 +30,13 @@ nginx:
 test: $(STAMP) chromium nginx
 	$(BIN)/python -m pytest -q
 
+# the quick loop for an edit: the solver's physics and the app's behaviour, no browser,
+# no server, no clean-venv installs (two pytest workers)
+check: $(STAMP)
+	$(BIN)/python -m pytest -q -n 2 -m "not browser and not image and not install" \
+		tests/solver tests/app tests/test_architecture.py
+
+# everything but the real browsers and the clean-venv installs
 test-fast: $(STAMP)
 	$(BIN)/python -m pytest -q -m "not browser and not image and not install"
 

@@ -8,7 +8,8 @@ data, checked against the parameters' bounds by a test.
 LESSONS = (
     {
         "title": "1. A symmetric impact and its plateau p*",
-        "settings": {"preset": "test-case", "t_end": 0.15, "density_term": True, "side_by_side": False},
+        "settings": {"preset": "test-case", "t_end": 0.15, "method": "paper", "density_term": True,
+                     "side_by_side": False},
         "caption": "A projectile hits a target of the same material at relative speed 1. Two shocks run "
                    "out from the contact, and between them the material is at rest (u* = 0) at the "
                    "plateau p* = 0.640. On the p-u plane the projectile's locus and the target's cross at "
@@ -16,7 +17,8 @@ LESSONS = (
     },
     {
         "title": "2. A soft middle layer: reflection and transmission",
-        "settings": {"preset": "al-glass-al", "t_end": 0.45, "density_term": True, "side_by_side": False},
+        "settings": {"preset": "al-glass-al", "t_end": 0.45, "method": "paper", "density_term": True,
+                     "side_by_side": False},
         "caption": "The shock reaches the glass-epoxy layer, whose impedance Z = rho0 c is lower. Less "
                    "pressure is transmitted (point 2 below point 1) and a rarefaction runs back into the "
                    "aluminium: its locus is the dashed line from point 1 down to point 2. The readouts "
@@ -24,16 +26,30 @@ LESSONS = (
     },
     {
         "title": "3. A gap closing",
-        "settings": {"preset": "test-case-gap", "t_end": 0.3, "density_term": True, "side_by_side": False},
+        "settings": {"preset": "test-case-gap", "t_end": 0.3, "method": "paper", "density_term": True,
+                     "side_by_side": False},
         "caption": "The projectile first crosses a gap of 0.1: nothing happens until the bodies touch at "
                    "t = 0.1 (the gauges stay flat), then the same shocks start as in step 1. With "
                    "alpha_rho = 0.8 the particles keep their order through the contact.",
     },
     {
         "title": "4. Standard SPH's blip against the new term",
-        "settings": {"preset": "test-case", "t_end": 0.2, "density_term": False, "side_by_side": True},
+        "settings": {"preset": "test-case", "t_end": 0.2, "method": "paper", "density_term": False,
+                     "side_by_side": True, "twin": "term"},
         "caption": "Left: standard SPH (no density term), the paper's Fig. 3: the pressure overshoots p* by "
                    "about 10% at the impact point and blips at the interface. Beside it the same run with "
                    "the new term (alpha_rho = 0.3, Fig. 4): both are gone.",
+    },
+    {
+        "title": "5. Why the paper's glass plateau is high, and a Riemann SPH",
+        "settings": {"preset": "al-glass-al", "t_end": 0.45, "method": "paper", "density_term": True,
+                     "side_by_side": True, "twin": "method"},
+        "caption": "Left: the paper's SPH; beside it the Riemann SPH on the same case. In the glass-epoxy "
+                   "layer the paper's pressure plateau sits 10% above the exact impedance match (point 2; "
+                   "the readouts give both). The shock compresses the glass 4.4-fold, and the density the "
+                   "continuity equation carries drifts from the one the particle spacing implies, so its "
+                   "pressure is high. The Riemann SPH takes each particle's density from its neighbours' "
+                   "spacing and pushes each pair apart by the contact pressure of a Riemann problem between "
+                   "their two states: its plateau sits on point 2, and its shocks are steeper.",
     },
 )

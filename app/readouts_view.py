@@ -66,3 +66,56 @@ def readouts_html(r, gpa_per_unit=None, spall_gpa=None):
             f"(exact impedance match, linear acoustics, and what the SPH run shows once the wave has passed)"
             f"{waves}<b>Arrival of the lead shock at the gauges</b>{arrivals}{peaks}<p>{tension}</p>"
             f"<p>{impulse}</p></div>")
+
+
+def beside_html(runs):
+    """The transmitted pressure at each boundary for each run shown ((label, Readouts)
+    pairs: the run and its twin), against the exact impedance match."""
+    first = runs[0][1]
+    rows = []
+    for k, cr in enumerate(first.crossings):
+        if cr.crossing.ahead < 0:
+            continue
+        row = [html.escape(cr.crossing.name), _num(cr.crossing.p)]
+        for _, r in runs:
+            tr = r.crossings[k].transmitted
+            row.append("–" if tr is None else f"{tr.p:.4f} ({100 * (tr.p / cr.crossing.p - 1):+.2f}%)")
+        rows.append(row)
+    head = ["boundary", "p* exact"] + [f"SPH: {label}" for label, _ in runs]
+    return "<b>Transmitted pressure, side by side</b>" + _table(head, rows)
+
+
+_LINE_COLOURS = ("#1f77b4", "#d62728", "#2ca02c")
+
+
+def _sparkline(series, width=260, height=60):
+    """An inline SVG of each (t, y) series over a shared box, y from its extremes."""
+    ys = [y for _, y in series]
+    lo, hi = min(float(y.min()) for y in ys), max(float(y.max()) for y in ys)
+    span = hi - lo or 1.0
+    t_end = max(float(t[-1]) for t, _ in series) or 1.0
+    lines = []
+    for (t, y), colour in zip(series, _LINE_COLOURS):
+        pts = " ".join(f"{width * ti / t_end:.1f},{height - 2 - (height - 4) * (yi - lo) / span:.1f}"
+                       for ti, yi in zip(t, y))
+        lines.append(f'<polyline fill="none" stroke="{colour}" stroke-width="1.5" points="{pts}"/>')
+    return (f'<svg width="{width}" height="{height}" viewBox="0 0 {width} {height}" role="img" '
+            f'aria-label="energy over time">{"".join(lines)}</svg>')
+
+
+def conservation_html(runs):
+    """Mass, momentum and energy of each run over time ((label, Result.diagnostics) pairs):
+    the largest drift of mass and momentum, and the energy (kinetic + elastic) the shocks
+    dissipated, with E(t)/E(0) drawn for each run."""
+    rows, series = [], []
+    for (label, d), colour in zip(runs, _LINE_COLOURS):
+        mass, mom, energy = d["mass"], d["momentum"], d["energy"]
+        scale = math.sqrt(2.0 * mass[0] * max(d["kinetic_energy"][0], 1e-300))  # a momentum of the run
+        rows.append([f'<span style="color:{colour}">■</span> {html.escape(label)}',
+                     f"{abs(mass - mass[0]).max() / mass[0]:.1e}", f"{abs(mom - mom[0]).max() / scale:.1e}",
+                     f"{100 * (1 - energy[-1] / energy[0]):.2f}%"])
+        series.append((d["t"], energy / energy[0]))
+    head = ["run", "mass drift", "momentum drift", "energy dissipated by the end"]
+    return ("<b>Conservation</b> (drifts relative to the mass and to the momentum sqrt(2 M E_kin);"
+            " energy = kinetic + elastic, which shocks dissipate)" + _table(head, rows)
+            + f"<div>E(t) / E(0), t from 0 to {float(runs[0][1]['t'][-1]):.2f}</div>" + _sparkline(series))

@@ -13,7 +13,6 @@ readouts, the x-t diagram when its tab is open, and the exports asked for.
 
 import io
 import logging
-from dataclasses import replace
 
 import numpy as np
 import panel as pn
@@ -29,13 +28,13 @@ from . import figures
 from .bodies import BODIES
 from .links import Links
 from .player import Player, initial
-from .readouts_view import readouts_html
+from .readouts_view import beside_html, conservation_html, readouts_html
 from .records import BatchRecord, ReferenceRecord, RunRecord
 from .runs import RunControl
 from .serving.compute import Runner
 from .serving.memory import release_memory_soon
 from .serving import store as stores
-from .settings import CURRENT, REAL_CASES, Settings
+from .settings import CURRENT, REAL_CASES, Settings, method_label
 from .study_view import StudyView
 from .views import Figures
 
@@ -70,7 +69,7 @@ class Explorer(Links, Settings):
     reference_text = param.String("", doc="L1 errors against the reference")
 
     URL_PARAMS = ("lesson", "preset") + Settings.CONFIG_PARAMS + ("show_reference", "side_by_side",
-                                                                  "spall_strength")
+                                                                  "twin", "spall_strength")
 
     def __init__(self, **params):
         self._init_links()
@@ -170,10 +169,8 @@ class Explorer(Links, Settings):
         if not self.side_by_side:
             self.runs.hide("twin")
             return
-        twin = replace(cfg, density_term=not cfg.density_term)
-        label = f"with the new term (alpha_rho = {twin.alpha_rho:g})" if twin.density_term \
-            else "standard SPH (no density term)"
-        self.live.twin_figure.title.text = f"pressure p, {label}"
+        twin = self.twin_config(cfg)
+        self.live.twin_figure.title.text = f"pressure p, {method_label(twin)}"
         self.runs.show("twin", twin, lambda: RunRecord(twin), live=self._live)
 
     def _show_reference(self, cfg):
@@ -192,7 +189,7 @@ class Explorer(Links, Settings):
             self._show_reference(self._cfg)
             self._send_url()
 
-    @param.depends("side_by_side", watch=True)
+    @param.depends("side_by_side", "twin", watch=True)
     def _on_side_by_side(self):
         if self.live is None:
             return
@@ -242,6 +239,10 @@ class Explorer(Links, Settings):
             return {"text": text, "status": rec.status, "readouts": self.readouts, "timing": _timing(rec)}
         if role == "ref":
             self._reference_errors()
+        main = self.runs.shown("main")
+        if role == "twin" and rec.status == "done" and main is not None and main.status == "done":
+            self._show_readouts(main)  # the twin's readouts beside the run's
+            self.player.send({"kind": "readouts", "html": self.readouts})
         if rec.status == "failed":
             text = f"{role} run stopped: {rec.error[:120]}"
             if role == "twin":
@@ -267,8 +268,17 @@ class Explorer(Links, Settings):
         self.reference_text = "L1 vs reference: " + ", ".join(f"u {g} {v:.4f}" for g, v in l1.items())
 
     def _show_readouts(self, rec):
-        if rec.readouts is not None:
-            self.readouts = readouts_html(rec.readouts, self.gpa_per_unit(rec.config), self.spall_strength)
+        """The readouts of the run on show, and of the run beside it once it is done: each
+        method's transmitted pressures side by side, and each run's conservation."""
+        if rec.readouts is None:
+            return
+        text = readouts_html(rec.readouts, self.gpa_per_unit(rec.config), self.spall_strength)
+        runs = [(method_label(rec.config), rec)]
+        twin = self.runs.shown("twin") if self.side_by_side else None
+        if twin is not None and twin.status == "done" and twin.readouts is not None:
+            runs.append((method_label(twin.config), twin))
+            text += beside_html([(label, r.readouts) for label, r in runs])
+        self.readouts = text + conservation_html([(label, r.result.diagnostics) for label, r in runs])
 
     @param.depends("spall_strength", watch=True)
     def _on_spall(self):

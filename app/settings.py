@@ -6,6 +6,8 @@ from the impact speed (paper eq. 6); ``config()`` builds the run's Config and
 refuses, in one line (ConfigError), what the solver would not take.
 """
 
+from dataclasses import replace
+
 import param
 
 import solver
@@ -34,6 +36,24 @@ def _material():
                           doc="library material in physical units, or custom rho0/Ca")
 
 
+def twin_config(cfg, twin):
+    """The run beside ``cfg``: with ``twin`` "method" the other method; with "term" the
+    paper's new term switched the other way (a Riemann run's twin is then the paper's
+    SPH with the term, the paper's own method)."""
+    if twin == "method":
+        return replace(cfg, method="riemann" if cfg.method == "paper" else "paper")
+    if cfg.method == "riemann":
+        return replace(cfg, method="paper", density_term=True)
+    return replace(cfg, density_term=not cfg.density_term)
+
+
+def method_label(cfg):
+    """How a run is named beside another: its method, and the paper's term setting."""
+    if cfg.method == "riemann":
+        return "Riemann SPH"
+    return f"the new term (alpha_rho = {cfg.alpha_rho:g})" if cfg.density_term else "standard SPH (no density term)"
+
+
 class Settings(param.Parameterized):
     """The controls of one explorer session and the Config they make."""
 
@@ -53,6 +73,10 @@ class Settings(param.Parameterized):
     material_layer3 = _material()
     rho0_layer3 = _rho0(1.0)
     ca_layer3 = _ca(3.7)
+    method = param.Selector(default="paper", objects=["paper", "riemann"], doc=(
+        "How particles interact: the paper's SPH (its density from the continuity equation, with "
+        "the new term), or the Riemann SPH (density from the particle spacing, and each pair pushed "
+        "by the contact pressure of a Riemann problem between them; docs/methods.md)."))
     alpha_rho = param.Number(0.3, bounds=(0.0, 2.0), step=0.01, doc=(
         "Strength of the paper's pressure diffusion in the continuity equation (eq. 22): it smooths "
         "pressure jumps between particles, which removes the spurious blips at interfaces."))
@@ -77,13 +101,16 @@ class Settings(param.Parameterized):
         "Tension (GPa) the material withstands before it breaks apart (spalls); compared with the "
         "run's most negative pressure when the materials are physical."))
     show_reference = param.Boolean(False, doc="overlay the Godunov reference (solver.reference)")
-    side_by_side = param.Boolean(False, doc="the same run with the new term switched the other way, "
-                                 "beside it (the paper's Fig. 3 vs Fig. 4)")
+    side_by_side = param.Boolean(False, doc="a second run beside this one: the new term switched, "
+                                 "or the other method (see 'beside it')")
+    twin = param.Selector(default="term", objects=["term", "method"], doc=(
+        "What the run beside changes: 'term' switches the paper's new term (Fig. 3 vs Fig. 4), "
+        "'method' shows the other method (the paper's SPH beside the Riemann SPH)."))
     time = param.Number(0.0, bounds=(0.0, 100.0), doc="the playhead a link opens at (the page plays from there)")
 
     CONFIG_PARAMS = ("impact_speed", "reference_density",
                      *(f"{k}_{b}" for b in BODIES for k in ("material", "rho0", "ca")),
-                     "alpha_rho", "density_term", "gap", "n_per_length", "t_end", "eta", "kernel",
+                     "method", "alpha_rho", "density_term", "gap", "n_per_length", "t_end", "eta", "kernel",
                      "time_step", "dt", "omega")
 
     def __init__(self, **params):
@@ -127,11 +154,15 @@ class Settings(param.Parameterized):
                   for b, g in zip(BODIES, geo.bodies)]
         frame_dt = max(geo.frame_dt, self.t_end / 600)  # at most ~600 frames per run
         return solver.Config(
-            name=self.preset, projectile=bodies[0], layers=tuple(bodies[1:]),
+            name=self.preset, method=self.method, projectile=bodies[0], layers=tuple(bodies[1:]),
             projectile_velocity=geo.projectile_velocity, target_velocity=geo.target_velocity,
             gap=self.gap, n_per_length=self.n_per_length, alpha_rho=self.alpha_rho, eta=self.eta,
             density_term=self.density_term, kernel=self.kernel, time_step=self.time_step,
             dt=self.dt, omega=self.omega, t_end=self.t_end, frame_dt=frame_dt)
+
+    def twin_config(self, cfg):
+        """The run shown beside ``cfg`` (side by side): see ``twin_config``."""
+        return twin_config(cfg, self.twin)
 
     def safe_config(self):
         try:

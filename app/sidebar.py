@@ -29,8 +29,12 @@ TIPS = {
     "density_term": "Switch the paper's new term (eq. 22) on, or run standard SPH.",
     "show_reference": "Overlay the Godunov reference: the same problem solved on a fine grid with the "
                       "exact Riemann solver at every cell face.",
-    "side_by_side": "Run the other setting of the new term beside this one (the paper's Fig. 3 against "
-                    "Fig. 4).",
+    "side_by_side": "Run a second run beside this one: the other setting of the new term (the paper's "
+                    "Fig. 3 against Fig. 4), or the other method.",
+    "method": "The paper's SPH (density from the continuity equation, with its new term), or the Riemann "
+              "SPH (density from the particle spacing; each pair pushed by the contact pressure of a "
+              "Riemann problem between them).",
+    "twin": "What the run beside changes: the new term, or the method.",
     "n_per_length": "Particles per unit length: resolution; the run time grows with it.",
     "t_end": "How long to simulate, in units of L / u_impact.",
     "dt": "Fixed time step (paper: 1e-4); too large and the run goes unstable and says so.",
@@ -100,14 +104,18 @@ def control_spec(explorer):
             {"name": "previous", "label": "◀ back", "tip": "the previous lesson step"},
             {"name": "next", "label": "next ▶", "primary": True,
              "tip": "the next lesson step: sets the controls and the URL"}]},
-        {"kind": "note", "html": "Four steps through the physics, each with a caption above the plots and its "
+        {"kind": "note", "html": "Five steps through the physics, each with a caption above the plots and its "
                                  "own URL: click <em>next</em>."}]}
     method = {"title": None, "items": [
         _select(explorer, "preset", "case (paper presets)", TIPS["preset"]),
         {"kind": "text", "name": "describe"},
+        {"kind": "radio", "name": "method", "label": "method", "tip": TIPS["method"],
+         "options": list(explorer.param.method.objects)},
         _check(explorer, "density_term", "new density term (eq. 22)"),
         _check(explorer, "show_reference", "show the Godunov reference (exact Riemann faces)"),
-        _check(explorer, "side_by_side", "side by side: the other setting of the new term"),
+        _check(explorer, "side_by_side", "side by side"),
+        {"kind": "radio", "name": "twin", "label": "beside it: the other", "tip": TIPS["twin"],
+         "options": list(explorer.param.twin.objects)},
         _slider(explorer, "alpha_rho", "alpha_rho"),
         _slider(explorer, "gap", "gap")]}
     physical = {"title": "Materials in physical units", "items": [

@@ -9,7 +9,6 @@ first visitor of a lesson step pays nothing for it: ~20 runs, ~3 s at start-up.
 
 import logging
 import time
-from dataclasses import replace
 
 log = logging.getLogger("bokeh.server.sph1d_warm")
 
@@ -23,7 +22,7 @@ def known_views():
     from solver import PRESETS
 
     from .lessons import LESSONS
-    from .settings import Settings
+    from .settings import Settings, twin_config
     views = [({"preset": p}, False) for p in PRESETS]
     for step in LESSONS:
         views.append((dict(step["settings"]), bool(step["settings"].get("side_by_side"))))
@@ -35,7 +34,7 @@ def known_views():
         cfg = s.config()
         out.setdefault(cfg, ("run", cfg))
         if twin:
-            t = replace(cfg, density_term=not cfg.density_term)
+            t = twin_config(cfg, settings.get("twin", "term"))
             out.setdefault(t, ("twin", t))  # a twin is the run of its own settings
     for name in PRESETS:
         cfg = solver.load_case(name)

@@ -7,6 +7,15 @@ PHYSICS.md. Public API:
     cfg = load_case("al-glass-al")            # or a TOML case file
     cfg = dataclasses.replace(cfg, alpha_rho=0.8)
     res = simulate(cfg, on_frame=None, should_stop=None)
+
+What lives here: the configuration and its checks (config, cases, materials), the
+kernels and the pair loop (kernels, rates, rates_scalar), the leapfrog (integrate),
+the run loop (simulate), the exact and reference solutions (exact, reference,
+waves, readouts), error measures and CSV (metrics, export), the CLI (cli) and the
+Dask parameter studies (study/). Imports: numpy, numba, scipy and the standard
+library; the extras (dask, xarray, matplotlib) only inside the functions that need
+them (solver.extras names the pip extra when one is missing). Nothing of the UI:
+no panel, bokeh, holoviews or app (tests/test_architecture.py holds this).
 """
 
 from .cases import DESCRIPTIONS, PRESETS, config_from_dict, load_case, load_toml, to_toml

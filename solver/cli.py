@@ -1,10 +1,10 @@
 """Command line: ``sph1d`` (also ``python -m solver``).
 
     sph1d cases
-    sph1d run CASE_OR_TOML [--alpha-rho A] [--gap G] [--n-per-length N]
+    sph1d run CASE_OR_TOML [--method paper|riemann] [--alpha-rho A] [--gap G] [--n-per-length N]
               [--t-end T] [--dt DT] [--gauges-csv PATH] [--profiles-csv PATH --at T]
-    sph1d compare CASE_OR_TOML [--at T] [--cells N]
-    sph1d waves CASE_OR_TOML [--alpha-rho A] [--n-per-length N] [--t-end T]
+    sph1d compare CASE_OR_TOML [--at T] [--cells N]      # every method against the reference
+    sph1d waves CASE_OR_TOML [--method M] [--alpha-rho A] [--n-per-length N] [--t-end T]
     sph1d figures --out DIR [--cells N]
     sph1d study FILE.toml --out PATH.nc|PATH.zarr [--workers N | --scheduler ADDR] [--batch-size B]
     sph1d calibrate CASE --out PATH.nc [--gaps G,G,...] [--alphas A0:A1:STEP] [--tol 0.02]
@@ -21,6 +21,7 @@ import sys
 import numpy as np
 
 from .cases import DESCRIPTIONS, PRESETS, load_case
+from .config import METHODS, RIEMANN_SOLVERS
 from .errors import ConfigError, SimulationError
 from .extras import MissingExtra, need
 from .export import gauges_csv, material_labels, profiles_csv
@@ -55,6 +56,7 @@ def build_parser():
     run.add_argument("case", help="preset name (see 'sph1d cases') or path to a .toml case file")
     run.add_argument("--alpha-rho", type=_float, help="coefficient of the new density term")
     run.add_argument("--no-density-term", action="store_true", help="standard SPH (alpha_rho = 0)")
+    _method_options(run)
     run.add_argument("--gap", type=_float, help="gap between projectile and target")
     run.add_argument("--n-per-length", type=_int, help="particles per unit length")
     run.add_argument("--t-end", type=_float, help="end time")
@@ -76,6 +78,7 @@ def build_parser():
     wv.add_argument("case", help="preset name or path to a .toml case file")
     wv.add_argument("--alpha-rho", type=_float, help="coefficient of the new density term")
     wv.add_argument("--no-density-term", action="store_true", help="standard SPH (alpha_rho = 0)")
+    _method_options(wv)
     wv.add_argument("--n-per-length", type=_int, help="particles per unit length")
     wv.add_argument("--t-end", type=_float, help="end time (default: long enough for the lead shock "
                     "to reach the free surface)")
@@ -123,6 +126,17 @@ def _cluster_args(p):
     where.add_argument("--scheduler", metavar="ADDR", help="a running dask scheduler, e.g. tcp://host:8786")
     p.add_argument("--batch-size", type=_int, help="runs per dask task (default: about 8 tasks per worker)")
     p.add_argument("--quiet", action="store_true", help="no progress bar and no summary")
+
+
+def _method_options(parser):
+    parser.add_argument("--method", choices=METHODS,
+                        help="paper: the paper's SPH (default); riemann: the pair Riemann SPH (docs/methods.md)")
+    parser.add_argument("--riemann-solver", choices=RIEMANN_SOLVERS,
+                        help="the pair Riemann solver of --method riemann (default two_shock)")
+
+
+def _method_changes(args):
+    return {k: v for k, v in (("method", args.method), ("riemann_solver", args.riemann_solver)) if v is not None}
 
 
 def _execute(study, args):
@@ -218,9 +232,11 @@ def _compare(args):
     if not 100 <= args.cells <= 20000:
         raise ConfigError(f"--cells must be in [100, 20000], got {args.cells}")
     ref = reference(config, args.cells, times=sorted({args.at, config.t_end}))
-    rows = [error_row(f"alpha_rho = {config.alpha_rho:g}",
-                      simulate(dataclasses.replace(config, density_term=True)), ref, args.at),
-            error_row("standard SPH", simulate(dataclasses.replace(config, density_term=False)), ref, args.at)]
+    paper = dataclasses.replace(config, method="paper")
+    rows = [error_row(f"paper's SPH, alpha_rho = {config.alpha_rho:g}",
+                      simulate(dataclasses.replace(paper, density_term=True)), ref, args.at),
+            error_row("standard SPH", simulate(dataclasses.replace(paper, density_term=False)), ref, args.at),
+            error_row("Riemann SPH", simulate(dataclasses.replace(config, method="riemann")), ref, args.at)]
     print(f"{config.name}: SPH n_per_length = {config.n_per_length} against the Godunov reference "
           f"({ref.n_cells} cells); profile measures at t = {args.at:g}, pressure as a fraction of p*")
     print(format_table(rows))
@@ -235,6 +251,7 @@ def _overrides(args):
         out["density_term"] = False
     if args.cfl:
         out["time_step"] = "cfl"
+    out.update(_method_changes(args))
     return out
 
 
@@ -297,6 +314,7 @@ def _waves(args):
         changes["alpha_rho"] = args.alpha_rho
     if args.no_density_term:
         changes["density_term"] = False
+    changes.update(_method_changes(args))
     if args.n_per_length is not None:
         changes["n_per_length"] = args.n_per_length
         changes["dt"] = config.dt * config.n_per_length / args.n_per_length
@@ -307,8 +325,9 @@ def _waves(args):
     else:
         changes = {"t_end": args.t_end}
     config = dataclasses.replace(config, **changes)
-    print(f"{config.name}: n_per_length = {config.n_per_length}, alpha_rho = {config.effective_alpha_rho:g}, "
-          f"t_end = {config.t_end:g}")
+    method = ("Riemann SPH" if config.method == "riemann"
+              else f"the paper's SPH, alpha_rho = {config.effective_alpha_rho:g}")
+    print(f"{config.name}: {method}, n_per_length = {config.n_per_length}, t_end = {config.t_end:g}")
     print(format_readouts(measure(simulate(config))))
     return 0
 

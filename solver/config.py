@@ -14,6 +14,12 @@ from .kernels import KERNELS
 
 MAX_PARTICLES = 2_000_000
 
+#: "paper": the paper's SPH (with density_term off, standard SPH); "riemann": the pair
+#: Riemann SPH of rates_riemann.py (docs/methods.md)
+METHODS = ("paper", "riemann")
+#: the pair Riemann solver of method "riemann" (solver/riemann.py)
+RIEMANN_SOLVERS = ("two_shock", "acoustic", "exact")
+
 
 def _number(name, value, lo=-math.inf, hi=math.inf, lo_open=False, hi_open=False):
     """Check that ``value`` is a finite real in [lo, hi] (open where asked)."""
@@ -70,6 +76,11 @@ _BETA = Layer(0.5, 0.25, 0.2, "beta")
 class Config:
     """Everything a run needs. Defaults: the paper's test case with the new term.
 
+    Method: ``method = "paper"`` is the paper's SPH (continuity density with the
+    new term; ``density_term`` off: standard SPH); ``"riemann"`` the pair Riemann
+    SPH (number density, MUSCL, ``riemann_solver`` "two_shock", "acoustic" or "exact";
+    rates_riemann.py), which ignores alpha_rho, alpha_u and beta_u.
+
     Time stepping: ``time_step = "fixed"`` uses ``dt`` (paper: 1e-4);
     ``"cfl"`` uses dt = omega min h/(c + 1) (eq. 19), recomputed every frame.
     Neighbours: ``"cutoff"`` sums pairs with |x_ij| < cutoff h_ij (Gaussian;
@@ -78,6 +89,8 @@ class Config:
     """
 
     name: str = "custom"
+    method: str = "paper"
+    riemann_solver: str = "two_shock"
     projectile: Layer = Layer(1.0, 1.0, 0.5, "gamma")
     layers: tuple = (_ALPHA, _BETA, _ALPHA)
     projectile_velocity: float = 0.5
@@ -138,6 +151,11 @@ class Config:
         for key in ("density_term", "variable_h"):
             if not isinstance(getattr(self, key), bool):
                 raise ConfigError(f"{key} must be true or false, got {getattr(self, key)!r}")
+        if self.method not in METHODS:
+            raise ConfigError(f"method must be one of {', '.join(METHODS)}, got {self.method!r}")
+        if self.riemann_solver not in RIEMANN_SOLVERS:
+            raise ConfigError(f"riemann_solver must be one of {', '.join(RIEMANN_SOLVERS)}, "
+                              f"got {self.riemann_solver!r}")
         if self.kernel not in KERNELS:
             raise ConfigError(f"unknown kernel {self.kernel!r}; choose one of {', '.join(KERNELS)}")
         if self.time_step not in ("fixed", "cfl"):

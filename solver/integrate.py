@@ -26,6 +26,7 @@ import numpy as np
 
 from ._jit import jit
 from .rates import WORK_ROWS, rates_into
+from .rates_riemann import WORK_ROWS as RIEMANN_ROWS, density_from, number_density_into, riemann_rates_into
 from .rates_scalar import scalar_rates_into
 
 OK, NOT_FINITE, DENSITY_NONPOSITIVE, H_NONPOSITIVE, ORDER_LOST = range(5)
@@ -110,6 +111,49 @@ def _make_advance(rates):
 #: the solver's leapfrog (SIMD pair loop), and the same with the scalar reference loop
 advance = _make_advance(rates_into)
 advance_scalar = _make_advance(scalar_rates_into)
+
+
+@jit
+def advance_riemann(x, rho, u_h, h, du, u, m, m_rho, f, body, group, rho0, c, n_steps, dt, dt_prev, first,
+                    kind, solver, cutoff, all_pairs, variable_h, eta, gauge_idx, gauge_u):
+    """The Riemann SPH's leapfrog (method = "riemann", rates_riemann.py): the same
+    kick-drift-kick as ``advance`` for u and x (18c-e), with rho not integrated but
+    summed at x^k (R1) and h following it. ``rho`` and ``h`` hold the density and
+    smoothing length at the current x (the density is summed again at the chunk's
+    last x, for its frame); ``u`` is scratch for u^k. Returns like ``advance``."""
+    n = x.shape[0]
+    work = np.empty((RIEMANN_ROWS, n))
+    pairs = 0
+    for s in range(n_steps):
+        if first and s == 0:
+            for i in range(n):
+                u[i] = u_h[i]
+            kick = 0.5 * dt
+        else:
+            half = 0.5 * dt_prev
+            for i in range(n):
+                u[i] = u_h[i] + half * du[i]
+            kick = 0.5 * (dt_prev + dt)
+        pairs += riemann_rates_into(work, x, u, h, m, m_rho, f, body, group, rho0, c, kind, solver, cutoff,
+                                    all_pairs, variable_h, eta, rho, du)
+        broken = 0
+        for i in range(n):
+            u_h[i] += kick * du[i]
+            x[i] += dt * u_h[i]
+            ok = (rho[i] > 0.0) & (h[i] > 0.0) & (abs(u_h[i]) < 1e300)
+            broken += 0 if ok else 1
+        for i in range(n - 1):
+            broken += 0 if x[i + 1] > x[i] else 1
+        dt_prev = dt
+        for g in range(gauge_idx.shape[0]):
+            k = gauge_idx[g]
+            gauge_u[s, g] = u_h[k] + 0.5 * dt * du[k]
+        if broken:
+            status, particle = check_state(x, rho, u_h, h)
+            return status, s + 1, particle, pairs
+    number_density_into(work, x, h, body, group, kind, cutoff, all_pairs, work[0], work[1])
+    density_from(work[0], work[1], m_rho, f, rho)
+    return OK, n_steps, -1, pairs
 
 
 @jit

@@ -82,11 +82,11 @@ def error_row(label, result, ref, at):
 def format_table(rows):
     """The error table printed by ``sph1d compare``."""
     names = list(rows[0].gauges)
-    head = (f"{'run':<24}" + "".join(f"{'L1 u ' + g:>10}" for g in names) + f"{'L1 p(at)':>13}"
+    head = (f"{'run':<30}" + "".join(f"{'L1 u ' + g:>10}" for g in names) + f"{'L1 p(at)':>13}"
             f"{'overshoot':>11}" + "".join(f"{'blip ' + str(k + 1):>9}" for k in range(len(rows[0].blips)))
             + f"{'momentum':>11}")
     lines = [head]
     for r in rows:
-        lines.append(f"{r.label:<24}" + "".join(f"{r.gauges[g]:>10.4f}" for g in names) + f"{r.profile_p:>13.4f}"
+        lines.append(f"{r.label:<30}" + "".join(f"{r.gauges[g]:>10.4f}" for g in names) + f"{r.profile_p:>13.4f}"
                      f"{r.overshoot:>+11.2%}" + "".join(f"{b:>9.2%}" for b in r.blips) + f"{r.momentum:>11.1e}")
     return "\n".join(lines)

@@ -35,7 +35,11 @@ class Result:
       the last state;
     - ``body``: per particle, 0 for the projectile, k for target layer k;
       ``body_names``;
-    - ``diagnostics``: at each frame time, total mass, momentum and kinetic energy;
+    - ``diagnostics``: at each frame time ("t"), total "mass", "momentum",
+      "kinetic_energy" and "energy" (kinetic plus the elastic energy the EoS stores,
+      sum m c^2 (rho0/rho - 1 - ln(rho0/rho)); a barotropic EoS has no heat, so
+      shocks dissipate it: the paper's method through its viscosity, the Riemann
+      SPH through its upwinding);
     - ``n_steps``, ``pairs`` (pair interactions evaluated), ``wall_time`` (s),
       ``cancelled`` (stopped by should_stop).
     """

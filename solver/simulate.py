@@ -17,6 +17,7 @@ from . import integrate
 from .errors import SimulationError
 from .kernels import KERNELS
 from .rates import cfl_dt, pressure
+from .rates_riemann import RIEMANN_SOLVERS, WORK_ROWS as RIEMANN_ROWS, number_density_into
 from .result import Frame, Result
 from .setup import initial_particles
 
@@ -56,6 +57,16 @@ def _failure(config, parts, status, step, t, particle, x):
                            layer=where, cause=cause)
 
 
+def surface_factors(parts, group, kind, cutoff, all_pairs):
+    """(f, m g) of the Riemann SPH's density (rates_riemann.py, R1)."""
+    n = parts.x.shape[0]
+    n_group, n_own = np.empty(n), np.empty(n)
+    work = np.empty((RIEMANN_ROWS, n))
+    number_density_into(work, parts.x, parts.h, parts.body, group, kind, cutoff, all_pairs, n_group, n_own)
+    f = 1.0 + np.maximum(0.0, parts.rho0 / parts.m - n_group) / n_own
+    return f, parts.rho0 / np.maximum(n_group, f * n_own)
+
+
 def simulate(config, on_frame=None, should_stop=None, keep_frames=True, pair_loop="simd"):
     """Run ``config`` to ``config.t_end``; see Result for what comes back.
 
@@ -70,6 +81,9 @@ def simulate(config, on_frame=None, should_stop=None, keep_frames=True, pair_loo
     if pair_loop not in _ADVANCE:
         raise ValueError(f"pair_loop must be one of {', '.join(_ADVANCE)}, got {pair_loop!r}")
     advance = _ADVANCE[pair_loop]
+    riemann = config.method == "riemann"
+    if riemann and pair_loop != "simd":
+        raise ValueError("method 'riemann' has one pair loop, the SIMD one: use pair_loop='simd'")
     parts = initial_particles(config)
     n = parts.x.shape[0]
     kind, support = KERNELS[config.kernel]
@@ -83,9 +97,14 @@ def simulate(config, on_frame=None, should_stop=None, keep_frames=True, pair_loo
     rho, u, h = rho_h.copy(), u_h.copy(), h_h.copy()
     gi = parts.gauge_index
     m = parts.m
+    if riemann:
+        solver_id = RIEMANN_SOLVERS[config.riemann_solver]
+        group = np.maximum(parts.body, 1)  # density groups (rates_riemann.py, R1)
+        norm, m_rho = surface_factors(parts, group, kind, cutoff, all_pairs)
 
     frames, gauge_t, gauge_u = [], [np.zeros(1)], [parts.u[gi][None, :].copy()]
-    diag = {"t": [], "mass": [], "momentum": [], "kinetic_energy": []}
+    diag = {"t": [], "mass": [], "momentum": [], "kinetic_energy": [], "energy": []}
+    c2 = parts.c * parts.c
 
     def snapshot(t, step, new_t, new_u):
         p = pressure(rho, parts.rho0, parts.c)
@@ -95,7 +114,11 @@ def simulate(config, on_frame=None, should_stop=None, keep_frames=True, pair_loo
         diag["t"].append(t)
         diag["mass"].append(m.sum())
         diag["momentum"].append(np.dot(m, u))
-        diag["kinetic_energy"].append(0.5 * np.dot(m, u * u))
+        kinetic = 0.5 * np.dot(m, u * u)
+        diag["kinetic_energy"].append(kinetic)
+        # + the elastic energy the EoS stores, e(rho) = int p/rho^2 drho from rho0
+        ratio = parts.rho0 / rho
+        diag["energy"].append(kinetic + np.dot(m, c2 * (ratio - 1.0 - np.log(ratio))))
         if not keep_frames and on_frame is None:
             return None  # nobody looks at this frame: skip the copies
         frame = snapshot(t, step, new_t, new_u)
@@ -121,10 +144,16 @@ def simulate(config, on_frame=None, should_stop=None, keep_frames=True, pair_loo
             steps = max(1, math.ceil(span / cfl_dt(h_h, parts.c, config.omega)))
             dt = span / steps
         chunk_u = np.empty((steps, gi.shape[0]))
-        status, done, particle, chunk_pairs = advance(
-            x, rho_h, u_h, h_h, drho, du, dh, rho, u, h, m, parts.rho0, parts.c,
-            steps, dt, dt_prev, first, kind, cutoff, all_pairs,
-            alpha_rho, config.alpha_u, config.beta_u, config.variable_h, gi, chunk_u)
+        if riemann:
+            status, done, particle, chunk_pairs = integrate.advance_riemann(
+                x, rho_h, u_h, h_h, du, u, m, m_rho, norm, parts.body, group, parts.rho0, parts.c,
+                steps, dt, dt_prev, first, kind, solver_id, cutoff, all_pairs,
+                config.variable_h, config.eta, gi, chunk_u)
+        else:
+            status, done, particle, chunk_pairs = advance(
+                x, rho_h, u_h, h_h, drho, du, dh, rho, u, h, m, parts.rho0, parts.c,
+                steps, dt, dt_prev, first, kind, cutoff, all_pairs,
+                alpha_rho, config.alpha_u, config.beta_u, config.variable_h, gi, chunk_u)
         chunk_t = (step + np.arange(1, done + 1)) * dt if fixed else t + dt * np.arange(1, done + 1)
         first, dt_prev, pairs = False, dt, pairs + chunk_pairs
         step += done

@@ -16,8 +16,7 @@ COVERED = {"bokeh": ((3, 9), (3, 10)), "panel": ((1, 9), (1, 10))}
 
 
 def _version(module):
-    parts = module.__version__.split(".")
-    return int(parts[0]), int(parts[1])
+    return tuple(int(part) for part in module.__version__.split(".")[:2])
 
 
 def covered():
@@ -357,8 +356,6 @@ def speed_up_bokeh(defaults=True, serialisation=True, diagnostics=True):
         skip_error_diagnostics()
 
 
-
-
 def serve_everything_locally():
     """Once per process: the page asks nothing of another host, and loads no script it
     does not use (see each step's comment)."""
@@ -384,7 +381,6 @@ def serve_everything_locally():
     #: Bokeh's own check (a model whose text is TeX) still decides. None of ours is.
     _resources._panel_use_mathjax = lambda roots: False
 
-
     def _lean_bundle(roots, resources, *args, **kwargs):
         """Panel's page scripts without BokehJS's WebGL bundle when no plot of the document
         draws with WebGL (Bokeh's own check; Panel asks for every bundle on a server). The
@@ -395,7 +391,6 @@ def serve_everything_locally():
                 and not _bundle._use_gl(doc.models)):
             resources = resources.clone(components=[c for c in resources.components if c != "bokeh-gl"])
         return _lean_bundle.original(roots, resources, *args, **kwargs)
-
 
     # Panel's own function, also when this module is imported again (a reload wraps it once)
     _lean_bundle.original = getattr(_server.bundle_resources, "original", _server.bundle_resources)

@@ -113,8 +113,8 @@ def test_cli_compare_prints_the_error_table(capsys):
     from solver.cli import main
     assert main(["compare", "test-case", "--cells", "1000"]) == 0
     out = capsys.readouterr().out.splitlines()
-    assert out[1].split()[:2] == ["run", "L1"] and out[2].startswith("alpha_rho = 0.3")
-    assert out[3].startswith("standard SPH") and len(out) == 4
+    assert out[1].split()[:2] == ["run", "L1"] and out[2].startswith("paper's SPH, alpha_rho = 0.3")
+    assert out[3].startswith("standard SPH") and out[4].startswith("Riemann SPH") and len(out) == 5
     assert main(["compare", "test-case", "--cells", "5"]) == 2
     assert "--cells must be in" in capsys.readouterr().err
 

@@ -197,3 +197,15 @@ def test_alpha_star_needs_more_dissipation_with_a_gap(client):
     # the premise of the objective: more alpha_rho smears the shock (rise time at gauge A grows)
     rise = ds.rise_time.sel(gauge="A", gap=0.0).values
     assert np.all(np.diff(rise) > 0)
+
+
+def test_the_method_is_an_axis(client):
+    """A study over both methods: the Riemann SPH's interface blip and gauge error against
+    the reference beside the paper's, in one Dataset."""
+    study = Study(BASE, (Axis("method", ("paper", "riemann")),), metrics=tuple(solver.study.METRICS),
+                  reference_cells=1000)
+    ds = to_dataset(run_study(study, client=client))
+    assert list(ds.method.values) == ["paper", "riemann"] and (ds.status == 0).all()
+    l1 = ds.l1_error.sel(gauge="A")
+    assert float(l1.sel(method="riemann")) < float(l1.sel(method="paper"))
+    assert abs(float(ds.impact_overshoot.sel(method="riemann"))) < 0.01

@@ -1,0 +1,115 @@
+"""The paper's SPH against the Riemann SPH (docs/methods.md), in this one process.
+
+Prints:
+- the layer-2 plateau against the exact impedance match, n = 400, the paper's four
+  cases and the test case, both methods;
+- the gauge L1 against the Godunov reference (4,000 cells per length), n = 400, the
+  four paper cases, a gap case and a four-layer stack with a thin soft layer
+  (cases/*.toml), both methods, and their ratio;
+- ns per pair on al-glass-al (n = 400, t_end = 0.75, best of 5), both methods and the
+  Riemann SPH's exact pair solver, with their ratio to the paper's loop.
+With --convergence, also the gauge L1 on al-glass-al for n = 100 ... 3200 (dt scaled
+with 1/n, the reference 16,000 cells per length) and each method's slope, written to
+docs/convergence.csv and drawn by ``python -m figures.methods`` (docs/convergence.png).
+Run: python benchmarks/methods.py [--convergence]
+"""
+
+import argparse
+import dataclasses
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+import solver  # noqa: E402
+from solver.metrics import gauge_l1  # noqa: E402
+from solver.readouts import measure  # noqa: E402
+from solver.reference import reference  # noqa: E402
+
+PAPER = ["al-glass-al", "al-carbon-al", "st-glass-st", "st-carbon-st"]
+L1_CASES = PAPER + [str(ROOT / "cases" / "al-glass-al-gap.toml"), str(ROOT / "cases" / "thin-soft-layer.toml")]
+METHODS = ("paper", "riemann")
+RESOLUTIONS = (100, 200, 400, 800, 1600, 3200)
+
+
+def plateaus():
+    print("layer-2 plateau against the exact impedance match, n = 400")
+    print(f"{'case':<14}{'exact p*':>10}" + "".join(f"{m:>22}" for m in METHODS))
+    for case in PAPER + ["test-case"]:
+        cfg = dataclasses.replace(solver.load_case(case), t_end=0.9 if case in PAPER else 0.6)
+        row, exact = [], None
+        for m in METHODS:
+            c = measure(solver.simulate(dataclasses.replace(cfg, method=m))).crossings[1]
+            exact = c.crossing.p
+            row.append(f"{c.transmitted.p:.4f} ({100 * (c.transmitted.p / exact - 1):+.2f}%)")
+        print(f"{case:<14}{exact:>10.4f}" + "".join(f"{r:>22}" for r in row))
+
+
+def gauge_errors():
+    print("\ngauge L1 against the Godunov reference (4,000 cells per length), n = 400, gauges A / B / C ...")
+    print(f"{'case':<18}{'paper':>28}{'riemann':>28}{'ratio (max)':>13}")
+    for case in L1_CASES:
+        cfg = solver.load_case(case)
+        ref = reference(cfg, 4000)
+        l1 = {m: gauge_l1(solver.simulate(dataclasses.replace(cfg, method=m)), ref) for m in METHODS}
+        ratio = max(l1["riemann"][g] / l1["paper"][g] for g in l1["paper"])
+        text = {m: " / ".join(f"{v:.4f}" for v in l1[m].values()) for m in METHODS}
+        print(f"{Path(case).stem:<18}{text['paper']:>28}{text['riemann']:>28}{ratio:>13.2f}")
+
+
+def speed():
+    cfg = solver.load_case("al-glass-al")
+    print("\nns per pair, al-glass-al, n = 400, t_end = 0.75 (best of 5, this process)")
+    base = None
+    for label, changes in (("paper's SPH (SIMD loop)", {}), ("Riemann SPH, two-shock solver", {"method": "riemann"}),
+                           ("Riemann SPH, exact solver", {"method": "riemann", "riemann_solver": "exact"})):
+        c = dataclasses.replace(cfg, **changes)
+        solver.simulate(dataclasses.replace(c, t_end=0.01))  # compiled
+        runs = [solver.simulate(c, keep_frames=False) for _ in range(5)]
+        best = min(runs, key=lambda r: r.wall_time)
+        ns = best.wall_time / best.pairs * 1e9
+        base = base or ns
+        print(f"  {label:<32} {best.wall_time:6.3f} s  {ns:6.1f} ns per pair  {ns / base:4.2f}x")
+
+
+def convergence():
+    cfg = solver.load_case("al-glass-al")
+    ref = reference(cfg, 16000)
+    rows = []
+    print("\nconvergence, al-glass-al: mean gauge L1 against the reference (16,000 cells per length)")
+    print(f"{'n':>6}" + "".join(f"{m:>12}" for m in METHODS))
+    for n in RESOLUTIONS:
+        c = dataclasses.replace(cfg, n_per_length=n, dt=cfg.dt * 400 / n)
+        errs = [float(np.mean(list(gauge_l1(solver.simulate(dataclasses.replace(c, method=m), keep_frames=False),
+                                            ref).values()))) for m in METHODS]
+        rows.append((n, *errs))
+        print(f"{n:>6}" + "".join(f"{e:>12.5f}" for e in errs), flush=True)
+    data = np.array(rows)
+    for k, m in enumerate(METHODS, 1):
+        slope = np.polyfit(np.log(data[:, 0]), np.log(data[:, k]), 1)[0]
+        print(f"  {m}: L1 ~ n^{slope:.2f}")
+    out = ROOT / "docs" / "convergence.csv"
+    np.savetxt(out, data, delimiter=",", header="n_per_length," + ",".join(f"l1_{m}" for m in METHODS),
+               comments="", fmt=["%d"] + ["%.6g"] * len(METHODS))
+    print(f"  -> {out}")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--convergence", action="store_true")
+    args = parser.parse_args()
+    started = time.perf_counter()
+    plateaus()
+    gauge_errors()
+    speed()
+    if args.convergence:
+        convergence()
+    print(f"\n({time.perf_counter() - started:.0f} s)")
+
+
+if __name__ == "__main__":
+    main()
