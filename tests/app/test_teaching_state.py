@@ -92,9 +92,12 @@ def test_the_lesson_steps_in_turn_on_a_page_whose_run_has_started(explorer_facto
         e.next_lesson()
         step = LESSONS[k - 1]["settings"]
         assert e.lesson == k and e.runs.record("main").config == e.config() and e.config().t_end == step["t_end"]
-        if step["side_by_side"]:
+        if step["side_by_side"] and step["twin"] == "term":
             assert e.runs.record("twin").config == dataclasses.replace(e.config(),
                                                                        density_term=not step["density_term"])
+        if step["side_by_side"] and step["twin"] == "method":
+            assert e.runs.record("twin").config == dataclasses.replace(e.config(), method="riemann")
+        if step["side_by_side"]:
             assert e.live.twin_pane.visible and e.live.twin_figure.title.text.startswith("pressure p, ")
         else:
             assert not e.live.twin_pane.visible

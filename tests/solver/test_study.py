@@ -207,5 +207,5 @@ def test_the_method_is_an_axis(client):
     ds = to_dataset(run_study(study, client=client))
     assert list(ds.method.values) == ["paper", "riemann"] and (ds.status == 0).all()
     l1 = ds.l1_error.sel(gauge="A")
-    assert float(l1.sel(method="riemann")) < float(l1.sel(method="paper"))
-    assert abs(float(ds.impact_overshoot.sel(method="riemann"))) < 0.01
+    assert float(l1.sel({"method": "riemann"})) < float(l1.sel({"method": "paper"}))
+    assert abs(float(ds.impact_overshoot.sel({"method": "riemann"}))) < 0.01
