@@ -72,6 +72,12 @@ class Controls(JSComponent):
     def _pull(self, *events):
         new = {e.name: e.new for e in events}
         values = {**self.values, **new}
+        if self._from_page is not None:
+            # the page's own value, while it is being set, is in every values update
+            # sent: what it changes (a material's rho0 and Ca) may be sent before the
+            # watcher of the value itself runs, with its acknowledgement, and the page
+            # then shows the model's values
+            values[self._from_page[0]] = self._from_page[1]
         updates = {}
         if self._from_page is not None and all((n, v) == self._from_page for n, v in new.items()):
             with param.parameterized.discard_events(self):  # the page has it already (see _take)
