@@ -51,14 +51,14 @@ def plateaus():
 
 def gauge_errors():
     print("\ngauge L1 against the Godunov reference (4,000 cells per length), n = 400, gauges A / B / C ...")
-    print(f"{'case':<18}{'paper':>28}{'riemann':>28}{'ratio (max)':>13}")
+    print(f"{'case':<18}{'paper':>34}{'riemann':>34}{'ratio (max)':>13}")
     for case in L1_CASES:
         cfg = solver.load_case(case)
         ref = reference(cfg, 4000)
         l1 = {m: gauge_l1(solver.simulate(dataclasses.replace(cfg, method=m)), ref) for m in METHODS}
         ratio = max(l1["riemann"][g] / l1["paper"][g] for g in l1["paper"])
         text = {m: " / ".join(f"{v:.4f}" for v in l1[m].values()) for m in METHODS}
-        print(f"{Path(case).stem:<18}{text['paper']:>28}{text['riemann']:>28}{ratio:>13.2f}")
+        print(f"{Path(case).stem:<18}{text['paper']:>34}{text['riemann']:>34}{ratio:>13.2f}")
 
 
 def speed():
