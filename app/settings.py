@@ -51,7 +51,7 @@ def method_label(cfg):
     """How a run is named beside another: its method, and the paper's term setting."""
     if cfg.method == "riemann":
         return "Riemann SPH"
-    return f"the new term (alpha_rho = {cfg.alpha_rho:g})" if cfg.density_term else "standard SPH (no density term)"
+    return f"with the new term (alpha_rho = {cfg.alpha_rho:g})" if cfg.density_term else "standard SPH (no density term)"
 
 
 class Settings(param.Parameterized):

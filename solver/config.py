@@ -156,6 +156,9 @@ class Config:
         if self.riemann_solver not in RIEMANN_SOLVERS:
             raise ConfigError(f"riemann_solver must be one of {', '.join(RIEMANN_SOLVERS)}, "
                               f"got {self.riemann_solver!r}")
+        if self.method == "riemann" and self.riemann_solver != "two_shock" and self.kernel != "gaussian":
+            raise ConfigError(f"riemann_solver {self.riemann_solver!r} runs with the gaussian kernel only "
+                              f"(the two_shock solver takes any kernel), got kernel {self.kernel!r}")
         if self.kernel not in KERNELS:
             raise ConfigError(f"unknown kernel {self.kernel!r}; choose one of {', '.join(KERNELS)}")
         if self.time_step not in ("fixed", "cfl"):

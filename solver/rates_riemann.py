@@ -55,7 +55,7 @@ projectile's density, p in rho_ref u_impact^2.
 import numpy as np
 
 from ._jit import jit
-from .kernels import CUBIC, GAUSSIAN, PAIR_KERNELS, QUADRATIC, QUARTIC, cubic, gaussian, quadratic, \
+from .kernels import CUBIC, GAUSSIAN, PAIR_KERNELS, QUADRATIC, QUARTIC, TRUNCATED_GAUSSIAN, cubic, gaussian, quadratic, \
     quartic, truncated_gaussian
 from .rates import offset_ranges
 from .riemann import acoustic_star, exact_star, two_shock_star
@@ -74,8 +74,8 @@ def minmod(a, b):
     return small if a * b > 0.0 else 0.0
 
 
-def _make_sweeps(pair_kernel):
-    """The density sweep and the two force sweeps (acoustic, exact) of one kernel."""
+def _make_sweeps(pair_kernel, solvers=(TWO_SHOCK,)):
+    """The density sweep of one kernel and its force sweeps for ``solvers``."""
 
     @jit
     def density_sweep(k, lo, hi, x, h, body, group, limit, n_all, n_own, t_all, t_own):
@@ -141,13 +141,14 @@ def _make_sweeps(pair_kernel):
 
         return force_sweep
 
-    return density_sweep, make_force(ACOUSTIC), make_force(TWO_SHOCK), make_force(EXACT)
+    return (density_sweep,) + tuple(make_force(s) for s in solvers)
 
 
-_SWEEPS = tuple(_make_sweeps(kernel) for kernel in PAIR_KERNELS)
-(_d_gauss, _fa_gauss, _ft_gauss, _fe_gauss), (_d_cubic, _fa_cubic, _ft_cubic, _fe_cubic), \
-    (_d_quartic, _fa_quartic, _ft_quartic, _fe_quartic), (_d_quad, _fa_quad, _ft_quad, _fe_quad), \
-    (_d_trunc, _fa_trunc, _ft_trunc, _fe_trunc) = _SWEEPS
+#: every kernel with the two-shock solver; the exact and acoustic solvers, which compare
+#: solvers, with the Gaussian only (each sweep is a compile: ~5 s cold, Config checks this)
+(_d_gauss, _ft_gauss, _fa_gauss, _fe_gauss) = _make_sweeps(PAIR_KERNELS[GAUSSIAN], (TWO_SHOCK, ACOUSTIC, EXACT))
+(_d_cubic, _ft_cubic), (_d_quartic, _ft_quartic), (_d_quad, _ft_quad), (_d_trunc, _ft_trunc) = (
+    _make_sweeps(PAIR_KERNELS[k]) for k in (CUBIC, QUARTIC, QUADRATIC, TRUNCATED_GAUSSIAN))
 
 
 @jit
@@ -179,24 +180,8 @@ def _force(kind, solver, k, lo, hi, x, h, u, p, rho, rho0, c, vol2, sp, su, limi
             return _ft_quad(*args)
         return _ft_trunc(*args)
     if solver == EXACT:
-        if kind == GAUSSIAN:
-            return _fe_gauss(*args)
-        if kind == CUBIC:
-            return _fe_cubic(*args)
-        if kind == QUARTIC:
-            return _fe_quartic(*args)
-        if kind == QUADRATIC:
-            return _fe_quad(*args)
-        return _fe_trunc(*args)
-    if kind == GAUSSIAN:
-        return _fa_gauss(*args)
-    if kind == CUBIC:
-        return _fa_cubic(*args)
-    if kind == QUARTIC:
-        return _fa_quartic(*args)
-    if kind == QUADRATIC:
-        return _fa_quad(*args)
-    return _fa_trunc(*args)
+        return _fe_gauss(*args)
+    return _fa_gauss(*args)
 
 
 @jit

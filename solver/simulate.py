@@ -197,6 +197,7 @@ def warm_up():
     tiny = Config(n_per_length=20, t_end=4e-4, frame_dt=2e-4)
     simulate(tiny)
     simulate(replace(tiny, time_step="cfl"))
+    simulate(replace(tiny, method="riemann"))
     from .reference import reference  # the Godunov reference's kernels too
     reference(tiny, 200, order=1)
     reference(tiny, 200)

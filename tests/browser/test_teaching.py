@@ -86,6 +86,9 @@ def test_space_plays_and_the_arrows_step_one_frame(page, server):
     page.get_by_role("button", name="play or pause (space)").focus()
     page.keyboard.press("Space")
     wait_for(page, lambda: page.evaluate(PLAYING) is True)
+    # played from the end, the run starts again at 0: let it pass a few frames first, so
+    # that two steps back stay inside the run (paused at t = 0 the second one could not)
+    wait_for(page, lambda: _time(page) >= 0.01)
     page.keyboard.press("Space")
     wait_for(page, lambda: page.evaluate(PLAYING) is False)
     page.wait_for_timeout(300)

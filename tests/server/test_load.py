@@ -122,8 +122,10 @@ def test_a_session_closed_mid_run_leaves_nothing_running(context, guarded, serve
     wait_for(page, lambda: "computing run" in status(page), timeout=60, step=0.05)
     assert served.threads() > baseline
     page.close()
-    # the run stops when the page leaves, not when its session is destroyed (LIFE s later)
+    # the run stops when the page leaves, not when its session is destroyed (LIFE s later);
+    # the page pool refills the page this visitor took (its build is not the run's CPU)
     time.sleep(1.5)
+    served.wait_pool_full(timeout=60)
     cpu0 = served.cpu_seconds()
     time.sleep(1.0)
     busy = served.cpu_seconds() - cpu0

@@ -210,6 +210,8 @@ def test_the_method_is_checked_and_read_from_toml(tmp_path):
         solver.Config(method="godunov")
     with pytest.raises(solver.ConfigError, match="riemann_solver must be one of"):
         solver.Config(riemann_solver="hllc")
+    with pytest.raises(solver.ConfigError, match="gaussian kernel only"):
+        solver.Config(method="riemann", riemann_solver="exact", kernel="cubic")
     case = tmp_path / "c.toml"
     case.write_text(solver.to_toml(riemann(solver.load_case("test-case"))))
     assert solver.load_case(str(case)).method == "riemann"
