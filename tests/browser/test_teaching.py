@@ -98,8 +98,8 @@ def test_space_plays_and_the_arrows_step_one_frame(page, server):
     assert _time(page) == pytest.approx(before + 0.0025, abs=1e-9)  # one frame: frame_dt = 0.0025
     page.keyboard.press("ArrowLeft")
     wait_for(page, lambda: _time(page) == pytest.approx(before, abs=1e-9))
-    page.keyboard.press("ArrowLeft")
-    wait_for(page, lambda: _time(page) == pytest.approx(before - 0.0025, abs=1e-9))
+    page.keyboard.press("ArrowLeft")  # one frame back again, or the run's start at most
+    wait_for(page, lambda: _time(page) == pytest.approx(max(before - 0.0025, 0.0), abs=1e-9))
     assert page.evaluate(PLAYING) is False
     # "?" opens the help pop-up that lists the shortcuts
     page.keyboard.press("?")
