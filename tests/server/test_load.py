@@ -131,7 +131,9 @@ def test_a_session_closed_mid_run_leaves_nothing_running(context, guarded, serve
     busy = served.cpu_seconds() - cpu0
     assert busy < 0.2, f"the server used {busy:.2f} s of CPU per second after the page left"
     after = served.settle_threads(baseline, timeout=LIFE + 20)
-    assert after == baseline
+    # back to before, or fewer: the baseline may hold a thread of the server's own that
+    # has ended since (a response pool's, the page pool's build)
+    assert after <= baseline and served.solver_threads() == 0
     cpu0 = served.cpu_seconds()
     time.sleep(1.0)
     busy = served.cpu_seconds() - cpu0
