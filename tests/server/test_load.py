@@ -81,7 +81,9 @@ def test_ten_concurrent_sessions_each_see_only_their_own_runs(context, guarded, 
     # every solver thread ends; the server's own pools may keep a thread they started
     # meanwhile (Bokeh 3.10's response pool grows to at most 4 under concurrent requests)
     assert left == 0
-    assert baseline <= after <= baseline + 4
+    # (fewer than before is fine: the baseline may hold a thread of the server's own, the
+    # page pool's build or a response pool's, that has ended since)
+    assert after <= baseline + 4
 
 
 def test_200_runs_in_one_session_keep_memory_flat(context, guarded, served):
