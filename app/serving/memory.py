@@ -6,9 +6,15 @@ less often, and the full collection runs when pages are closed, where the
 garbage is, at a quiet moment of the event loop (``release_memory_soon``).
 """
 
+import contextvars
 import ctypes
 import gc
+import logging
+import os
 import time
+
+# under Bokeh's server logger, as app.serving.pool's lines
+log = logging.getLogger("bokeh.server.sph1d_memory")
 
 GC_THRESHOLDS = (20000, 10, 5000)  # young, middle, oldest (tune_gc)
 
@@ -51,6 +57,28 @@ def defer_panels_collection():
 
 
 
+def start_panels_busy_cleanup():
+    """Panel (1.9 and 1.10, ``state._schedule_busy_cleanup``) starts a process-wide task
+    that expires its busy counter the first time a page's callback is busy, in that
+    page's context, which the task keeps: it held the first busy page and its run for
+    the process's life (seen by ``held``: one page alive beyond the pool's and the open
+    sessions', in every process). Started here on the running loop in an empty context,
+    the task holds no page. Nothing is done off the loop (the task must then start as
+    Panel starts it) or if this Panel has no such task."""
+    import asyncio
+
+    from panel.io.state import state
+    start = getattr(state, "_schedule_busy_cleanup", None)
+    try:
+        asyncio.get_running_loop()
+    except RuntimeError:
+        return False
+    if start is None or getattr(state, "_busy_cleanup_scheduled", True) is not None:
+        return False
+    contextvars.Context().run(start)
+    return True
+
+
 _trim = {"pending": False, "since": 0.0, "busy": None}
 
 #: the longest a release waits for a quiet moment (a page that plays all lesson long)
@@ -80,9 +108,19 @@ def release_memory_soon(delay=5.0, busy=None):
 
 
 def _later(delay):
-    from tornado.ioloop import IOLoop
     due = time.monotonic() + delay
-    IOLoop.current().call_later(delay, lambda: _release_when_quiet(due))
+    call_later_outside_pages(delay, lambda: _release_when_quiet(due))
+
+
+def call_later_outside_pages(delay, callback):
+    """The event loop's ``call_later`` in an empty context. A callback keeps the context it
+    was scheduled in (contextvars), and Panel's current document is a context variable:
+    scheduled from a page's callback, the process's own work (the memory release, the
+    pool's fill) held that page alive after it was closed, one page and its run a
+    process at every release (counted by ``held``)."""
+    from tornado.ioloop import IOLoop
+    loop = IOLoop.current()
+    contextvars.Context().run(loop.call_later, delay, callback)
 
 
 def _release_when_quiet(due):
@@ -107,3 +145,34 @@ def _release():
         ctypes.CDLL(None).malloc_trim(0)
     except (OSError, AttributeError):  # not glibc: the memory stays with the process
         pass
+    log.info("memory given back: %d pages alive, %d in the pool and %d in open sessions, "
+             "%d runs held beyond the pinned, resident %.0f MB", *held())
+
+
+_expected = {"pages": lambda: (0, 0)}
+
+
+def count_pages(pages):
+    """Register ``pages()`` -> (documents in the page pool, sessions open) (app.serving.pool)."""
+    _expected["pages"] = pages
+
+
+def held():
+    """(Bokeh documents alive, of them in the page pool, in open sessions; runs the store
+    holds beyond its pinned ones; resident MB): what a class leaves behind once its pages
+    are closed and collected. The documents are counted over the collector's objects
+    (~1M with the pools full: ~50 ms, once per release); a leaked page shows as one
+    alive beyond the pool's and the open sessions'."""
+    from bokeh.document import Document
+
+    from .store import STORE
+    pages = sum(1 for o in gc.get_objects() if type(o) is Document)
+    return (pages, *_expected["pages"](), STORE.unpinned(), _resident_mb())
+
+
+def _resident_mb():
+    try:
+        with open("/proc/self/statm") as f:
+            return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
+    except OSError:  # not Linux
+        return float("nan")

@@ -146,15 +146,19 @@ class PagePool:
         self.built = self.served = self.failed = 0
         self._scheduled = False
         self._due = 0.0
+        memory.count_pages(self.pages)
+
+    def pages(self):
+        """(documents in the pool, sessions open): the pages this process should hold."""
+        return len(self.docs), len(getattr(self.context, "_sessions", {}))
 
     # ----- filling -------------------------------------------------------
     def schedule(self, delay=0.0):
         if self._scheduled or len(self.docs) >= self.size or self.failed:
             return
-        from tornado.ioloop import IOLoop
         self._scheduled = True
         self._due = time.monotonic() + delay
-        IOLoop.current().call_later(delay, self._fill)
+        memory.call_later_outside_pages(delay, self._fill)
 
     def _fill(self):
         self._scheduled = False

@@ -110,6 +110,16 @@ def pool_state(proc):
     return tuple(map(int, lines[-1])) if lines else None
 
 
+_HELD_LINE = re.compile(r"memory given back: (\d+) pages alive, (\d+) in the pool and (\d+) in open "
+                        r"sessions, (\d+) runs held beyond the pinned, resident (\d+) MB")
+
+
+def released(proc):
+    """Every "memory given back" line of the process so far (app.serving.memory.held):
+    [(pages alive, in the pool, in open sessions, runs held beyond the pinned, resident MB), ...]."""
+    return [tuple(map(int, m)) for m in _HELD_LINE.findall(server_log(proc))]
+
+
 def wait_pool_full(proc, timeout=300.0):
     """Wait until every page of the process's pool is built; returns (ready, size)."""
     end = time.time() + timeout

@@ -71,6 +71,11 @@ class RunStore:
         with self._lock:
             return dict(self._pinned)
 
+    def unpinned(self):
+        """How many records are held beyond the pinned ones (by the sessions that show them)."""
+        with self._lock:
+            return sum(1 for k in list(self._live.keys()) if k not in self._pinned)
+
     def nbytes(self):
         """Bytes held by the pinned records (their ``nbytes``)."""
         return sum(getattr(r, "nbytes", 0) for r in self.pinned().values())

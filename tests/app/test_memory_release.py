@@ -87,3 +87,60 @@ def test_panels_own_collection_after_a_destroyed_document_asks_for_ours(releases
     assert full == []  # Panel's own gc.collect() did not run (ours is stubbed by the fixture)
     assert pending == [True]  # ours was asked for at once
     assert len(releases) == 1 and 5.0 <= releases[0] - start <= 5.0 + 0.5
+
+
+def _a_page_is_current():
+    """Inside: Panel's current document is a page's, as in that page's callbacks."""
+    from bokeh.document import Document
+    from panel.io.state import set_curdoc
+    return set_curdoc(Document())
+
+
+def test_the_release_scheduled_from_a_page_callback_does_not_keep_that_page(releases):
+    from panel.io.state import state
+    loop = IOLoop()
+    seen = []
+
+    def close_page():  # Panel's destroy of a page runs with that page current
+        with _a_page_is_current():
+            assert state.curdoc is not None
+            memory.release_memory_soon(delay=0.1)
+
+    memory_release = memory._release_when_quiet
+    loop.add_callback(close_page)
+    loop.call_later(0.05, lambda: None)
+    try:
+        memory._release_when_quiet = lambda due: (seen.append(state.curdoc), memory_release(due))
+        _run(loop, 0.6)
+    finally:
+        memory._release_when_quiet = memory_release
+    assert seen == [None] and len(releases) == 1  # the release ran with no page current
+
+
+def test_panels_busy_cleanup_task_starts_without_a_page(monkeypatch):
+    import asyncio
+    import gc
+    import weakref
+
+    from bokeh.document import Document
+    from panel.io.state import set_curdoc, state
+    monkeypatch.setattr(type(state), "_busy_cleanup_scheduled", None)
+    assert memory.start_panels_busy_cleanup() is False  # off the loop: left to Panel
+    assert type(state)._busy_cleanup_scheduled is None
+
+    async def main():
+        page = Document()
+        with set_curdoc(page):  # started from a page's callback: still that page is not kept
+            started = memory.start_panels_busy_cleanup()
+        kept = weakref.ref(page)
+        del page
+        gc.collect()
+        cb = type(state)._busy_cleanup_scheduled
+        running = cb.running and not cb._cb.done()
+        again = memory.start_panels_busy_cleanup()
+        cb.stop()
+        return started, again, running, kept() is None
+
+    started, again, running, freed = asyncio.run(main())
+    assert (started, again, running) == (True, False, True)
+    assert freed  # the page the task was started from is gone once nothing else holds it

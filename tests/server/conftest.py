@@ -5,8 +5,8 @@ import time
 
 import pytest
 
-from servers import (cpu_seconds, free_port, pool_events, pool_state, rss_mb, server_log, split_cpus,
-                           start_server, stop_server, thread_count, wait_pool_full)
+from servers import (cpu_seconds, free_port, pool_events, pool_state, released, rss_mb, server_log,
+                     split_cpus, start_server, stop_server, thread_count, wait_pool_full)
 from liveness import LivenessProbe
 
 
@@ -67,6 +67,23 @@ class Served:
 
     def wait_pool_full(self, timeout=300.0):
         return wait_pool_full(self.proc, timeout)
+
+    def released(self):
+        """[(pages alive, in the pool, in open sessions, runs held beyond the pinned, resident
+        MB), ...]: the process's
+        "memory given back" lines so far (app.serving.memory.held)."""
+        return released(self.proc)
+
+    def wait_released(self, after, timeout=120.0):
+        """The first "memory given back" line after the first ``after`` ones; None if none
+        came within ``timeout`` s."""
+        end = time.time() + timeout
+        while time.time() < end:
+            lines = self.released()
+            if len(lines) > after:
+                return lines[after]
+            time.sleep(0.5)
+        return None
 
     def settle_threads(self, target, timeout=20.0):
         """Wait until the thread count is back to ``target``; returns the last count."""

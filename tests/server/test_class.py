@@ -70,16 +70,24 @@ def test_an_active_class_is_served_and_its_memory_given_back(cluster, context, g
     assert all(s.latencies for s in sts) and len(lat) == len(mine) == 3
     assert probe.failures == [] and max(probe.times) < 5.0
     assert_clean(page)
+    marks = [len(s.released()) for s in served]
     page.close()
-    # sessions are destroyed 15 s after their sockets close; the pools refill; the memory goes back
+    # sessions are destroyed 15 s after their sockets close and their garbage collected at
+    # a quiet moment (app.serving.memory); nothing of the class is left but malloc's
+    # fragments. Exact: the pages alive are the pool's and the open sessions' (a leaked
+    # page is one more), and no run is held beyond the pinned ones
+    last = [s.wait_released(m) for s, m in zip(served, marks)]
     assert [s.wait_pool_full() for s in served] == [(size, size)] * 2
-    end = time.time() + 90
     after = [s.rss_mb() for s in served]
-    while time.time() < end and any(a - b >= 50 for a, b in zip(after, before)):
-        time.sleep(1.0)
-        after = [s.rss_mb() for s in served]
-    print(f"resident memory {[round(b) for b in before]} MB before, {[round(a) for a in after]} MB after")
-    assert all(a - b < 50 for a, b in zip(after, before))
+    print(f"after the class left: (pages alive, in the pool, in open sessions, runs held, resident MB) "
+          f"{last}; resident memory {[round(b) for b in before]} MB before, {[round(a) for a in after]} MB "
+          f"once the pools refilled")
+    assert None not in last, "no memory release after the class left"
+    assert [alive - pool - open_ for alive, pool, open_, _, _ in last] == [0, 0]
+    assert [runs for *_, runs, _ in last] == [0, 0]
+    # the pools' refill is new pages (~3 MB each); the class's own memory, a few MB a
+    # process (+22 to +60 MB measured: malloc's fragments), not 30 pages' worth
+    assert all(a - b < 100 for a, b in zip(after, before))
 
 
 def test_a_class_on_one_lesson_steps_link_shares_its_runs(cluster):
