@@ -75,13 +75,14 @@ class Served:
         return released(self.proc)
 
     def wait_released(self, after, timeout=120.0):
-        """The first "memory given back" line after the first ``after`` ones; None if none
-        came within ``timeout`` s."""
+        """The first "memory given back" line after the first ``after`` ones that finds no
+        session open (every page of a crowd closed and destroyed); None if none came within
+        ``timeout`` s."""
         end = time.time() + timeout
         while time.time() < end:
-            lines = self.released()
-            if len(lines) > after:
-                return lines[after]
+            lines = [line for line in self.released()[after:] if line[2] == 0]
+            if lines:
+                return lines[0]
             time.sleep(0.5)
         return None
 

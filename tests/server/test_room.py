@@ -225,6 +225,7 @@ def test_100_visitors_over_60_s_are_served_and_the_server_gives_back_threads_and
         held["threads"] = [s.threads() for s in served]
 
     visits = _crowd(cluster.url, 100, 60.0, hold=measure)
+    marks = [len(s.released()) for s in served]  # the last pages closed; destroyed 15 s later
     _report("100 visitors over 60 s", visits)
     assert [v.error for v in visits if v.error] == []
     per_session = (sum(held["rss"]) - sum(before)) / 100
@@ -233,15 +234,20 @@ def test_100_visitors_over_60_s_are_served_and_the_server_gives_back_threads_and
     # closed sessions are destroyed 15 s after their socket closed (app.devserver), and
     # the memory goes back 5 s after the last one (app.page.release_memory_soon)
     after_threads = [s.settle_threads(t, timeout=45) for s, t in zip(served, threads)]
+    # exact: once every page is closed and collected, the pages alive are the pools'
+    # (a leaked page is one more), and no run is held beyond the pinned ones
+    last = [s.wait_released(m, timeout=90) for s, m in zip(served, marks)]
     # like with like: the pools refill once the closed pages' memory is back (app.pool)
     assert [s.wait_pool_full() for s in served] == [(size, size)] * 2
-    end = time.time() + 60
     after = [s.rss_mb() for s in served]
-    while time.time() < end and any(a - b >= 50 for a, b in zip(after, before)):
-        time.sleep(1.0)
-        after = [s.rss_mb() for s in served]
-    print(f"after they left: resident memory {[round(a) for a in after]} MB (before {[round(b) for b in before]}), "
-          f"threads {after_threads} (before {threads})")
+    print(f"after they left: (pages alive, in the pool, in open sessions, runs held, resident MB) {last}; "
+          f"resident memory {[round(a) for a in after]} MB once the pools refilled (before "
+          f"{[round(b) for b in before]}), threads {after_threads} (before {threads})")
     assert after_threads == threads
+    assert None not in last, "no memory release after the crowd left"
+    assert [alive - pool_ - open_ for alive, pool_, open_, _, _ in last] == [0, 0]
+    assert [runs for *_, runs, _ in last] == [0, 0]
+    # what is left is malloc's fragments and the pools' new pages, not 100 pages' worth
+    # (~3 MB each, measured above)
     for a, b in zip(after, before):
-        assert a - b < 50
+        assert a - b < 100
