@@ -2,7 +2,10 @@
 
 The study runs point by point in the session's own worker thread, so the map
 fills in as results arrive; hovering a cell shows its values, clicking it loads
-that configuration into the explorer. Where the points compute:
+that configuration into the explorer. The map is HoloViews over the study's own
+xarray Dataset (solver.study.to_dataset of the points so far: what `sph1d study`
+saves), a QuadMesh of the chosen metric, built when the tab is first opened.
+Where the points compute:
 - on this server's cores by default, each point a Study-class job at the process's
   gate (app.serving.compute): it waits behind every interactive run and takes its
   turn with other visitors' Studies, so one Study cannot hold the cores a class
@@ -18,12 +21,9 @@ import threading
 import numpy as np
 import panel as pn
 import param
-from bokeh.models import ColorBar, ColumnDataSource, HoverTool, LinearColorMapper, TapTool
-from bokeh.palettes import Viridis256
-from bokeh.plotting import figure
 
 from solver import ConfigError
-from solver.study import Axis, Study
+from solver.study import Axis, Outcome, Study, to_dataset
 from solver.study.measure import STATUS_NAMES
 
 from .records import StudyRecord
@@ -83,36 +83,88 @@ class StudyView(param.Parameterized):
         self._seen = 0
         self._values = {}  # flat index -> (status, values)
         self._coords = (np.zeros(0), np.zeros(0))
-        self._reset = None  # the new map's layout, drawn by the next tick
-        self.source = ColumnDataSource(self._empty())
-        self.mapper = LinearColorMapper(palette=Viridis256, nan_color="#dddddd")
-        self._map = None  # the figure, built when the tab is first opened
-        self.source.selected.on_change("indices", self._on_tap)
+        self.dataset = None  # the study's xarray Dataset so far (solver.study.to_dataset)
+        self._study = None
+        self._reset = None  # a new study's map, drawn by the next tick
+        self.title = "Study: choose two axes and a metric, then run"
+        self._map = None  # the map (HoloViews), built when the tab is first opened
+        self._pipe = self._tap = None
 
     @property
     def figure(self):
-        """The map figure (built on first use: most visitors never open the Study tab)."""
+        """The map's pane (built on first use: most visitors never open the Study tab)."""
         if self._map is None:
-            self._map = self._figure()
+            self._map = self._build_map()
         return self._map
 
     # ----- the map -----------------------------------------------------------
-    @staticmethod
-    def _empty():
-        return {k: [] for k in ("x", "y", "w", "h", "value", "status", "i")}
+    def cells(self):
+        """The map's cells in the study's flat order (x fastest): x, y, value, run."""
+        if self.dataset is None:
+            return {"x": np.zeros(0), "y": np.zeros(0), "value": np.zeros(0), "run": []}
+        mesh = self._mesh_data(self.dataset)
+        x_dim, y_dim = self._dims()
+        grid_x, grid_y = np.meshgrid(mesh[x_dim].values, mesh[y_dim].values)
+        return {"x": grid_x.ravel(), "y": grid_y.ravel(), "value": mesh["value"].values.ravel(),
+                "run": [str(r) for r in mesh["run"].values.ravel()]}
 
-    def _figure(self):
-        fig = figure(width=620, height=480, tools="hover,tap,save,reset", toolbar_location="right",
-                     title="Study: choose two axes and a metric, then run", output_backend="canvas")
-        fig.rect("x", "y", "w", "h", source=self.source, line_color=None,
-                 fill_color={"field": "value", "transform": self.mapper},
-                 nonselection_fill_alpha=1.0, selection_line_color="red", selection_line_width=2)
-        fig.add_layout(ColorBar(color_mapper=self.mapper, width=12), "right")
-        hover = fig.select_one(HoverTool)
-        hover.tooltips = [("x", "@x{0.000}"), ("y", "@y{0.000}"), ("value", "@value{0.0000}"),
-                          ("run", "@status")]
-        fig.select_one(TapTool).behavior = "select"
-        return fig
+    def _dims(self):
+        return self.x_field.replace(".", "_"), self.y_field.replace(".", "_")
+
+    def _mesh_data(self, ds):
+        """The chosen metric (at the chosen gauge) and each point's run status, over (y, x)."""
+        m = METRICS[self.metric]
+        value = ds[m]
+        if "gauge" in value.dims:
+            value = value.sel(gauge=self.gauge) if self.gauge in ds["gauge"].values else value.isel(gauge=-1)
+        value = value.where(ds["status"] == 0)
+        names = np.vectorize(lambda s: "queued" if s < 0 else STATUS_NAMES.get(int(s), str(s)))(ds["status"].values)
+        out = value.to_dataset(name="value").drop_vars("gauge", errors="ignore")
+        out["run"] = (ds["status"].dims, names.astype(str))
+        return out
+
+    def _mesh(self, data):
+        import holoviews as hv
+        x_dim, y_dim = self._dims()
+        if data is None:
+            return hv.QuadMesh(([0.0, 1.0], [0.0, 1.0], np.full((1, 1), np.nan)), kdims=["x", "y"],
+                               vdims=["value"]).opts(title=self.title)
+        mesh = self._mesh_data(data)
+        g = f" at {self.gauge}" if METRICS[self.metric] in PER_GAUGE else ""
+        kdims = [hv.Dimension(x_dim, label=self.x_field), hv.Dimension(y_dim, label=self.y_field)]
+        vdims = [hv.Dimension("value", label=f"{self.metric}{g}"), "run"]
+        return hv.QuadMesh(mesh, kdims=kdims, vdims=vdims).opts(title=self.title, clabel=f"{self.metric}{g}")
+
+    def _build_map(self):
+        from .xt import load
+        load()
+        return pn.pane.HoloViews(self._plot(), css_classes=["sph1d-study-map"], backend="bokeh")
+
+    def _plot(self):
+        """A map of the current study and metric: a DynamicMap the points so far are piped
+        into as they arrive, and its Tap stream (a click loads the cell)."""
+        import holoviews as hv
+        self._pipe = hv.streams.Pipe(data=self.dataset)
+        dmap = hv.DynamicMap(self._mesh, streams=[self._pipe]).opts(
+            hv.opts.QuadMesh(width=620, height=480, cmap="viridis", colorbar=True, clipping_colors={"NaN": "#dddddd"},
+                             tools=["hover", "tap"], framewise=True, toolbar="above", line_alpha=0,
+                             nonselection_fill_alpha=1.0, nonselection_line_alpha=0.0, selection_line_color="red",
+                             selection_line_width=2, selection_line_alpha=1.0,
+                             default_tools=["save", "reset"], backend="bokeh"))
+        self._tap = hv.streams.Tap(source=dmap, x=None, y=None)
+        self._tap.add_subscriber(self._on_tap)
+        return dmap
+
+    def _show(self, anew=False):
+        """The Dataset so far onto the map, if the map exists: piped into the plot, or
+        ``anew`` (a new study or metric, the last point: axes, colour bar and its
+        labels laid out again) a new plot."""
+        if self._map is None:
+            return
+        if anew:
+            self._map.object = self._plot()
+        else:
+            self._pipe.send(self.dataset)
 
     def _axis_values(self, field, low, high):
         if field == "n_per_length":
@@ -149,66 +201,39 @@ class StudyView(param.Parameterized):
         self._coords = (xs, ys)
         self._values, self._seen = {}, 0
         self.gauge_names = study.base.gauge_names
+        self._study = study
         self.job = self.runner.submit(StudyRecord(study, client_factory()))
         self.job.follow(self._wake)
-        dx = np.diff(xs).min() if xs.size > 1 else 1.0
-        dy = np.diff(ys).min() if ys.size > 1 else 1.0
-        X, Y = np.meshgrid(xs, ys)  # row-major over (y, x): flat index i = iy * nx + ix
-        n = X.size
-        # the figure changes go out from the next tick: changes made to Bokeh models
-        # inside a widget callback did not always reach the browser (Panel 1.9)
-        self._reset = ({"x": X.ravel(), "y": Y.ravel(), "w": np.full(n, dx), "h": np.full(n, dy),
-                        "value": np.full(n, np.nan), "status": ["queued"] * n, "i": np.arange(n)},
-                       (xs[0] - dx / 2, xs[-1] + dx / 2), (ys[0] - dy / 2, ys[-1] + dy / 2),
-                       (self.x_field, self.y_field))
+        n = xs.size * ys.size
+        # the map changes go out from the next tick: changes made inside a widget
+        # callback did not always reach the browser (Panel 1.9)
+        self._reset = True
         self.status = f"running {n} points on dask..."
         self.progress = 0
         return self.job
 
     def _apply_reset(self):
-        data, (x0, x1), (y0, y1), (xl, yl) = self._reset
         self._reset = None
-        self.source.selected.indices = []
-        self.source.data = data
-        self.figure.xaxis.axis_label, self.figure.yaxis.axis_label = xl, yl
-        self.figure.x_range.start, self.figure.x_range.end = x0, x1
-        self.figure.y_range.start, self.figure.y_range.end = y0, y1
-        self._set_title()
+        self._redraw(anew=True)
 
     def _set_title(self):
         g = f" at gauge {self.gauge}" if METRICS[self.metric] in PER_GAUGE else ""
-        self.figure.title.text = f"{self.metric}{g} over {self.x_field} x {self.y_field}"
+        self.title = f"{self.metric}{g} over {self.x_field} x {self.y_field}"
 
-    def _value(self, values):
-        m = METRICS[self.metric]
-        v = values.get(m)
-        if v is None:
-            return np.nan
-        if m in PER_GAUGE:
-            k = list(self.gauge_names).index(self.gauge) if self.gauge in self.gauge_names else -1
-            return v[k]
-        return v
-
-    def _redraw(self):
+    def _redraw(self, anew=False):
+        """The study's Dataset of the points so far, onto the map."""
         if self._reset is not None:
             return  # the tick draws the new map first
-        n = len(self.source.data["i"])
-        value = np.full(n, np.nan)
-        status = ["queued"] * n
-        for i, (s, values) in self._values.items():
-            value[i] = self._value(values) if s == 0 else np.nan
-            status[i] = STATUS_NAMES.get(s, str(s))
-        self.source.data.update(value=value, status=status)
-        finite = value[np.isfinite(value)]
-        if finite.size:
-            lo, hi = float(finite.min()), float(finite.max())
-            self.mapper.low, self.mapper.high = lo, hi if hi > lo else lo + 1e-12
+        records = {i: (s, "", values, np.nan) for i, (s, values) in self._values.items()}
+        self.dataset = to_dataset(Outcome(self._study, records))
+        self._set_title()
+        self._show(anew)
 
     @param.depends("metric", "gauge", watch=True)
     def _on_metric(self):
         self._set_title()
-        if self._values:
-            self._redraw()
+        if self.dataset is not None:
+            self._show(anew=True)
 
     def _wake(self, job):
         """From the study's worker: new results; the map is updated on the session's loop."""
@@ -228,7 +253,7 @@ class StudyView(param.Parameterized):
             self._seen += len(new)
             for i, s, values in new:
                 self._values[i] = (s, values)
-            self._redraw()
+            self._redraw(anew=len(self._values) == job.total)
             self.progress = int(100 * len(self._values) / job.total)
         if job.finished and self.status.startswith("running"):
             bad = sum(1 for s, _ in self._values.values() if s != 0)
@@ -247,9 +272,19 @@ class StudyView(param.Parameterized):
             self.status = f"running: {len(self._values)} of {job.total} points" + wait
 
     # ----- click a cell ------------------------------------------------------------
-    def _on_tap(self, attr, old, new):
-        if new:
-            self.load_cell(int(new[0]))
+    def _on_tap(self, x=None, y=None):
+        """A click on the map (HoloViews' Tap stream): the cell under it."""
+        xs, ys = self._coords
+        if x is None or y is None or xs.size == 0:
+            return None
+        i = int(np.abs(ys - y).argmin()) * xs.size + int(np.abs(xs - x).argmin())
+        doc = getattr(self.explorer, "_doc", None)
+        if doc is not None and doc.session_context is not None:
+            # HoloViews runs a stream's subscribers in a task of its own, outside the
+            # document's lock: the explorer's models change on the session's loop
+            doc.add_next_tick_callback(lambda: self.load_cell(i))
+            return None
+        return self.load_cell(i)
 
     def load_cell(self, i):
         """Put the configuration of map cell ``i`` into the explorer's controls."""
@@ -299,4 +334,4 @@ class StudyView(param.Parameterized):
             pn.indicators.Progress.from_param(self.param.progress, max=100, width=360),
             pn.pane.Str(self.param.status, width=360, css_classes=["sph1d-study-status"]),
             width=380)
-        return pn.Row(controls, pn.pane.Bokeh(self.figure, css_classes=["sph1d-study-map"]))
+        return pn.Row(controls, self.figure)

@@ -22,11 +22,14 @@ def test_a_study_fills_the_map_with_the_numbers_of_the_solver(explorer_factory, 
     s = _small(e, metric="peak velocity", gauge="C")
     job = s.launch()
     s.tick()
-    assert job is not None and len(s.source.data["value"]) == 9
+    assert job is not None and len(s.cells()["value"]) == 9
     tick_until(e, lambda: job.finished and s.progress == 100, timeout=120)
     assert job.status == "done" and "9 points done" in s.status
-    data = s.source.data
-    assert np.all(np.isfinite(data["value"])) and data["status"] == ["ok"] * 9
+    data = s.cells()
+    assert np.all(np.isfinite(data["value"])) and data["run"] == ["ok"] * 9
+    # the map is the study's own Dataset (what `sph1d study` saves), not a copy
+    assert s.dataset.attrs["fingerprint"] == s.build().fingerprint()
+    assert float(s.dataset["peak_velocity"].sel(alpha_rho=0.3, layer2_rho0=0.7, gauge="C")) == data["value"][2 * 3 + 1]
     # cell (y = 0.7, x = 0.3): the flat index runs over x fastest
     i = 2 * 3 + 1
     assert data["x"][i] == pytest.approx(0.3) and data["y"][i] == pytest.approx(0.7)
@@ -36,8 +39,13 @@ def test_a_study_fills_the_map_with_the_numbers_of_the_solver(explorer_factory, 
     assert data["value"][i] == pytest.approx(res.gauges[:, 2].max(), rel=1e-12)
     # switching the metric redraws from the stored results, without running again
     s.metric = "impact overshoot"
-    assert data["value"][i] != pytest.approx(res.gauges[:, 2].max())
-    assert s.mapper.low < s.mapper.high and "impact overshoot" in s.figure.title.text
+    other = s.cells()["value"]
+    assert other[i] != pytest.approx(res.gauges[:, 2].max()) and np.ptp(other) > 0
+    assert s.title == "impact overshoot over alpha_rho x layer2.rho0"
+    # the map's HoloViews plot draws those cells: its QuadMesh holds the same values
+    mesh = s.figure.object[()]
+    assert mesh.dimension_values("value", flat=False).shape == (3, 3)
+    np.testing.assert_allclose(np.sort(mesh.dimension_values("value")), np.sort(other), rtol=1e-12)
 
 
 def test_clicking_a_cell_loads_it_into_the_explorer(explorer_factory, tick_until):
@@ -45,7 +53,8 @@ def test_clicking_a_cell_loads_it_into_the_explorer(explorer_factory, tick_until
     s = _small(e)
     s.launch()
     s.stop()
-    s.source.selected.indices = [2 * 3 + 1]  # what a tap in the browser does
+    s.figure  # the tab was opened
+    s._tap.event(x=0.29, y=0.68)  # what a click in the browser does, inside cell (0.3, 0.7)
     assert e.alpha_rho == pytest.approx(0.3) and e.rho0_layer2 == pytest.approx(0.7)
     assert e.material_layer2 == "custom" and "loaded alpha_rho = 0.3" in s.status
     assert e.config().layers[1].rho0 == pytest.approx(0.7)
@@ -60,9 +69,9 @@ def test_an_unstable_cell_is_grey_and_the_rest_fill_in(explorer_factory, tick_un
     e.dt = 1e-3  # stable at 100 particles per length, not at 4,000
     job = s.launch()
     tick_until(e, lambda: job.finished and s.progress == 100, timeout=180)
-    status = s.source.data["status"]
+    status = s.cells()["run"]
     assert status[:2] == ["ok", "ok"] and status[2:] == ["unstable", "unstable"]
-    assert np.isnan(s.source.data["value"][2:]).all() and "2 unstable (grey)" in s.status
+    assert np.isnan(s.cells()["value"][2:]).all() and "2 unstable (grey)" in s.status
     assert job.outcome.records[2][0] == UNSTABLE
 
 

@@ -101,6 +101,13 @@ def test_a_library_material_locks_its_sliders_and_a_refused_value_is_said(page, 
     assert_clean(page)
 
 
+MAP_CELLS = """(cols) => { for (const root of Object.values(Bokeh.index)) {
+    const v = root.owner.query_one((v) => v.model.type == 'Figure' && v.model.title != null
+                                         && v.model.title.text.includes(' over '));
+    if (v) { const d = v.model.renderers[0].data_source.data;
+      return Object.fromEntries(cols.map(c => [c, Array.from(d[c] || [])])); } }
+  return null; }"""
+
 MAP_POINT = """(xy) => { for (const root of Object.values(Bokeh.index)) {
     const v = root.owner.query_one((v) => v.model.type == 'Figure' && v.model.title != null
                                          && v.model.title.text.includes(' over '));
@@ -114,8 +121,11 @@ def test_study_tab_fills_the_map_and_a_click_loads_the_cell(page, server):
     page.get_by_text("Study", exact=True).click()
     page.get_by_role("button", name="run study").click()
     page.wait_for_selector("text=36 points done", timeout=120_000)
-    cells = page.evaluate(CDS, ["x", "y", "value", "status"])
-    assert len(cells["value"]) == 36 and set(cells["status"]) == {"ok"}
+    # the map is HoloViews' QuadMesh of the study's Dataset: a quad per point, its run in the hover
+    wait_for(page, lambda: (lambda c: c is not None and set(c["run"]) == {"ok"})(
+        page.evaluate(MAP_CELLS, ["left", "top", "value", "run"])), timeout=10)
+    cells = page.evaluate(MAP_CELLS, ["left", "top", "value", "run"])
+    assert len(cells["value"]) == 36 and set(cells["run"]) == {"ok"}
     # the heavier the middle layer, the more reaches gauge C: the map is not flat
     assert max(cells["value"]) - min(cells["value"]) > 0.01
     x, y = page.evaluate(MAP_POINT, [0.68, 5.2])  # cell rho0 = 0.68, Ca = 5.2 of the 6 x 6 grid
