@@ -8,8 +8,10 @@ into plain Bokeh figures (figures.py, views.py, pu.py) and laid out by page.py a
 sidebar.py (controls.py: the sidebar's form). The live profiles are plain Bokeh:
 they change with every frame the browser draws, and a Bokeh data source written
 by the page's own script is the cheapest way there. HoloViews (with Datashader)
-draws where data outnumber pixels: the x-t diagram (xt.py), every particle at
-every output step. Both it and the Study map are built when their tab opens.
+draws where data outnumber pixels, or a study's xarray maps to a plot: the x-t
+diagram (xt.py, Datashader: every particle at every output step) and the Study map
+(study_view.py, a QuadMesh of the study's own Dataset). Both are built when their
+tab opens.
 
 Imports: solver, app.serving, and the toolkits (panel, bokeh, param, holoviews,
 datashader). The serving machinery (app/serving/: the compute gate, the run store,

@@ -73,7 +73,8 @@ def start_panels_busy_cleanup():
         asyncio.get_running_loop()
     except RuntimeError:
         return False
-    if start is None or getattr(state, "_busy_cleanup_scheduled", True) is not None:
+    # Panel keeps the task on its state's class (``_state._busy_cleanup_scheduled``)
+    if start is None or getattr(type(state), "_busy_cleanup_scheduled", True) is not None:
         return False
     contextvars.Context().run(start)
     return True
