@@ -10,7 +10,6 @@ import contextvars
 import ctypes
 import gc
 import logging
-import os
 import time
 
 # under Bokeh's server logger, as app.serving.pool's lines
@@ -147,7 +146,7 @@ def _release():
     except (OSError, AttributeError):  # not glibc: the memory stays with the process
         pass
     log.info("memory given back: %d pages alive, %d in the pool and %d in open sessions, "
-             "%d runs held beyond the pinned, resident %.0f MB", *held())
+             "%d runs held beyond the pinned", *held())
 
 
 _expected = {"pages": lambda: (0, 0)}
@@ -160,20 +159,13 @@ def count_pages(pages):
 
 def held():
     """(Bokeh documents alive, of them in the page pool, in open sessions; runs the store
-    holds beyond its pinned ones; resident MB): what a class leaves behind once its pages
-    are closed and collected. The documents are counted over the collector's objects
+    holds beyond its pinned ones): what a class leaves behind once its pages are closed
+    and collected (its resident memory is read from outside: the served app opens no
+    file). The documents are counted over the collector's objects
     (~1M with the pools full: ~50 ms, once per release); a leaked page shows as one
     alive beyond the pool's and the open sessions'."""
     from bokeh.document import Document
 
     from .store import STORE
     pages = sum(1 for o in gc.get_objects() if type(o) is Document)
-    return (pages, *_expected["pages"](), STORE.unpinned(), _resident_mb())
-
-
-def _resident_mb():
-    try:
-        with open("/proc/self/statm") as f:
-            return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
-    except OSError:  # not Linux
-        return float("nan")
+    return (pages, *_expected["pages"](), STORE.unpinned())

@@ -111,12 +111,12 @@ def pool_state(proc):
 
 
 _HELD_LINE = re.compile(r"memory given back: (\d+) pages alive, (\d+) in the pool and (\d+) in open "
-                        r"sessions, (\d+) runs held beyond the pinned, resident (\d+) MB")
+                        r"sessions, (\d+) runs held beyond the pinned")
 
 
 def released(proc):
     """Every "memory given back" line of the process so far (app.serving.memory.held):
-    [(pages alive, in the pool, in open sessions, runs held beyond the pinned, resident MB), ...]."""
+    [(pages alive, in the pool, in open sessions, runs held beyond the pinned), ...]."""
     return [tuple(map(int, m)) for m in _HELD_LINE.findall(server_log(proc))]
 
 

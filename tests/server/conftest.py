@@ -69,8 +69,8 @@ class Served:
         return wait_pool_full(self.proc, timeout)
 
     def released(self):
-        """[(pages alive, in the pool, in open sessions, runs held beyond the pinned, resident
-        MB), ...]: the process's
+        """[(pages alive, in the pool, in open sessions, runs held beyond the pinned), ...]:
+        the process's
         "memory given back" lines so far (app.serving.memory.held)."""
         return released(self.proc)
 

@@ -79,12 +79,12 @@ def test_an_active_class_is_served_and_its_memory_given_back(cluster, context, g
     last = [s.wait_released(m) for s, m in zip(served, marks)]
     assert [s.wait_pool_full() for s in served] == [(size, size)] * 2
     after = [s.rss_mb() for s in served]
-    print(f"after the class left: (pages alive, in the pool, in open sessions, runs held, resident MB) "
+    print(f"after the class left: (pages alive, in the pool, in open sessions, runs held) "
           f"{last}; resident memory {[round(b) for b in before]} MB before, {[round(a) for a in after]} MB "
           f"once the pools refilled")
     assert None not in last, "no memory release after the class left"
-    assert [alive - pool - open_ for alive, pool, open_, _, _ in last] == [0, 0]
-    assert [runs for *_, runs, _ in last] == [0, 0]
+    assert [alive - pool - open_ for alive, pool, open_, _ in last] == [0, 0]
+    assert [runs for *_, runs in last] == [0, 0]
     # the pools' refill is new pages (~3 MB each); the class's own memory, a few MB a
     # process (+22 to +60 MB measured: malloc's fragments), not 30 pages' worth
     assert all(a - b < 100 for a, b in zip(after, before))

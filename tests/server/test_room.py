@@ -240,13 +240,13 @@ def test_100_visitors_over_60_s_are_served_and_the_server_gives_back_threads_and
     # like with like: the pools refill once the closed pages' memory is back (app.pool)
     assert [s.wait_pool_full() for s in served] == [(size, size)] * 2
     after = [s.rss_mb() for s in served]
-    print(f"after they left: (pages alive, in the pool, in open sessions, runs held, resident MB) {last}; "
+    print(f"after they left: (pages alive, in the pool, in open sessions, runs held) {last}; "
           f"resident memory {[round(a) for a in after]} MB once the pools refilled (before "
           f"{[round(b) for b in before]}), threads {after_threads} (before {threads})")
     assert after_threads == threads
     assert None not in last, "no memory release after the crowd left"
-    assert [alive - pool_ - open_ for alive, pool_, open_, _, _ in last] == [0, 0]
-    assert [runs for *_, runs, _ in last] == [0, 0]
+    assert [alive - pool_ - open_ for alive, pool_, open_, _ in last] == [0, 0]
+    assert [runs for *_, runs in last] == [0, 0]
     # what is left is malloc's fragments and the pools' new pages, not 100 pages' worth
     # (~3 MB each, measured above)
     for a, b in zip(after, before):

@@ -21,7 +21,7 @@ from solver.readouts import measure
 from solver.reference import reference
 from solver.riemann import acoustic_star, exact_star, make_two_shock, two_shock_star
 
-CONVERGED = make_two_shock(5)
+CONVERGED = make_two_shock(5)[0]
 
 CASES = Path(__file__).resolve().parents[2] / "cases"
 PAPER = ["al-glass-al", "al-carbon-al", "st-glass-st", "st-carbon-st"]
