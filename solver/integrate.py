@@ -51,6 +51,26 @@ def check_state(x, rho_h, u_h, h_h):
     return OK, -1
 
 
+@jit
+def drift_record_check(x, u_h, du, rho, h, dt, s, gauge_idx, gauge_u):
+    """The end of a step, after the kick (18e): x += dt u^{k+1/2}; the gauge velocities
+    u^{k+1} = u^{k+1/2} + dt/2 du^k into row ``s`` of ``gauge_u``. Returns how many
+    particles are broken: one cheap test per particle (NaN fails every comparison) and
+    per neighbour pair (order), branch-free so vectorised; ``check_state`` diagnoses."""
+    n = x.shape[0]
+    broken = 0
+    for i in range(n):
+        x[i] += dt * u_h[i]
+        ok = (rho[i] > 0.0) & (h[i] > 0.0) & (abs(u_h[i]) < 1e300)
+        broken += 0 if ok else 1
+    for i in range(n - 1):
+        broken += 0 if x[i + 1] > x[i] else 1
+    for g in range(gauge_idx.shape[0]):
+        k = gauge_idx[g]
+        gauge_u[s, g] = u_h[k] + 0.5 * dt * du[k]
+    return broken
+
+
 def _make_advance(rates):
     """The leapfrog loop around one pair loop (``rates``: ``rates_into`` or
     the scalar reference's ``scalar_rates_into``)."""
@@ -84,23 +104,12 @@ def _make_advance(rates):
                 kick = 0.5 * (dt_prev + dt)
             pairs += rates(work, x, rho, u, h, m, rho0, c, kind, cutoff, all_pairs,
                            alpha_rho, alpha_u, beta_u, variable_h, drho, du, dh)
-            broken = 0
             for i in range(n):
                 rho_h[i] += kick * drho[i]
                 u_h[i] += kick * du[i]
                 h_h[i] += kick * dh[i]
-                x[i] += dt * u_h[i]
-                # one cheap test per particle (NaN fails every comparison); the
-                # detailed diagnosis only on failure. Branch-free, so vectorised
-                ok = (rho_h[i] > 0.0) & (h_h[i] > 0.0) & (abs(u_h[i]) < 1e300)
-                broken += 0 if ok else 1
-            for i in range(n - 1):
-                broken += 0 if x[i + 1] > x[i] else 1
             dt_prev = dt
-            for g in range(gauge_idx.shape[0]):
-                k = gauge_idx[g]
-                gauge_u[s, g] = u_h[k] + 0.5 * dt * du[k]
-            if broken:
+            if drift_record_check(x, u_h, du, rho_h, h_h, dt, s, gauge_idx, gauge_u):
                 status, particle = check_state(x, rho_h, u_h, h_h)
                 return status, s + 1, particle, pairs
         return OK, n_steps, -1, pairs
@@ -136,19 +145,10 @@ def advance_riemann(x, rho, u_h, h, du, u, m, m_rho, f, body, group, rho0, c, n_
             kick = 0.5 * (dt_prev + dt)
         pairs += riemann_rates_into(work, x, u, h, m, m_rho, f, body, group, rho0, c, kind, solver, cutoff,
                                     all_pairs, variable_h, eta, rho, du)
-        broken = 0
         for i in range(n):
             u_h[i] += kick * du[i]
-            x[i] += dt * u_h[i]
-            ok = (rho[i] > 0.0) & (h[i] > 0.0) & (abs(u_h[i]) < 1e300)
-            broken += 0 if ok else 1
-        for i in range(n - 1):
-            broken += 0 if x[i + 1] > x[i] else 1
         dt_prev = dt
-        for g in range(gauge_idx.shape[0]):
-            k = gauge_idx[g]
-            gauge_u[s, g] = u_h[k] + 0.5 * dt * du[k]
-        if broken:
+        if drift_record_check(x, u_h, du, rho, h, dt, s, gauge_idx, gauge_u):
             status, particle = check_state(x, rho, u_h, h)
             return status, s + 1, particle, pairs
     number_density_into(work, x, h, body, group, kind, cutoff, all_pairs, work[0], work[1])

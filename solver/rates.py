@@ -155,6 +155,22 @@ _gaussian, _cubic, _quartic, _quadratic, _truncated_gaussian = SWEEPS
 
 
 @jit
+def pair_ranges(lo_row, hi_row, x, h, cutoff, all_pairs, low, off):
+    """(K, limit, lo, hi) of the pair sweeps, the same for both methods: with
+    ``all_pairs`` every offset k < N over every i (K = N - 1, no mask: the paper's
+    sum), else ``offset_ranges`` and the mask |x_ij| < cutoff h_ij. ``lo_row`` and
+    ``hi_row`` (float rows of a work array) hold lo and hi as int64; ``low`` and
+    ``off`` are scratch rows of N entries."""
+    n = x.shape[0]
+    lo, hi = lo_row.view(np.int64), hi_row.view(np.int64)
+    if all_pairs:
+        for k in range(1, n):
+            lo[k], hi[k] = 0, n - k
+        return n - 1, math.inf, lo, hi
+    return offset_ranges(x, h, cutoff, low, off, lo, hi), cutoff, lo, hi
+
+
+@jit
 def offset_ranges(x, h, cutoff, low, off, lo, hi):
     """For x sorted: K, the largest index offset j - i of a pair inside the
     cut-off, x_j - x_i < cutoff (h_i + h_j)/2, and for each k <= K the range
@@ -262,13 +278,7 @@ def rates_into(work, x, rho, u, h, m, rho0, c, kind, cutoff, all_pairs,
         p[i] = pressure(rho[i], rho0[i], c[i])
         inv_rho[i] = 1.0 / rho[i]
         vol[i] = m[i] * inv_rho[i]
-    lo, hi = work[5].view(np.int64), work[6].view(np.int64)
-    if all_pairs:
-        k_max, limit = n - 1, math.inf
-        for k in range(1, n):
-            lo[k], hi[k] = 0, n - k
-    else:
-        k_max, limit = offset_ranges(x, h, cutoff, tr, tu, lo, hi), cutoff
+    k_max, limit, lo, hi = pair_ranges(work[5], work[6], x, h, cutoff, all_pairs, tr, tu)
     pairs = 0
     for k in range(1, k_max + 1):
         pairs += _sweep(kind, k, lo[k], hi[k], x, rho, u, h, p, vol, c, limit,

@@ -66,19 +66,39 @@ def _wave(p, rho, pk, rho0, c):
 
 
 @jit
-def _shock(p, pk, rho0, inv_c2, k):
+def _shock(p, pk, rho0, inv_c2, rho):
     """(f, f') of the shock branch of ``_wave`` for any p: (p - pk) g with
-    g = (c^2 rho r)^-1/2 = sqrt(k / r), k = 1 / (c^2 rho), r = rho0 + p / c^2.
-    One division and one square root (they bound the pair loop's speed)."""
-    inv_r = 1.0 / (rho0 + p * inv_c2)
-    g = math.sqrt(k * inv_r)
+    g = (c^2 rho r)^-1/2, r = rho0 + p / c^2, and 1/r = rho / (rho r): one division
+    and one square root (they bound the pair loop's speed)."""
+    r = rho0 + p * inv_c2
+    inv = 1.0 / (rho * r)
+    g = math.sqrt(inv_c2 * inv)
     q = p - pk
-    return q * g, g * (1.0 - 0.5 * q * inv_c2 * inv_r)
+    return q * g, g * (1.0 - 0.5 * q * inv_c2 * rho * inv)
 
 
 def make_two_shock(iterations):
-    """``two_shock_star`` with a fixed number of Newton iterations (a constant of the
-    compiled loop, so that the pair loop stays one vectorised loop)."""
+    """``(two_shock_star, two_shock_pressure)`` with a fixed number of Newton iterations
+    (a constant of the compiled loop, so that the pair loop stays one vectorised loop)."""
+
+    @jit
+    def two_shock_pressure(pl, u_l, rho_l, rho0_l, c_l, il, pr, u_r, rho_r, rho0_r, c_r, ir):
+        """p* of ``two_shock_star`` from each side's pressure, velocity, density, rho0, c
+        and 1/c^2: what the pair loop needs (no u*), with nothing computed twice."""
+        c2l, c2r = c_l * c_l, c_r * c_r
+        p, _ = acoustic_star(pl, u_l, rho_l * c_l, pr, u_r, rho_r * c_r)
+        fl_, fr_ = -rho0_l * c2l, -rho0_r * c2r
+        floor = fl_ if fl_ > fr_ else fr_
+        top = pl if pl > pr else pr
+        start = 0.5 * (floor + top)
+        p = p if p > start else start
+        for _ in range(iterations):
+            fl, dfl = _shock(p, pl, rho0_l, il, rho_l)
+            fr, dfr = _shock(p, pr, rho0_r, ir, rho_r)
+            nxt = p - (fl + fr + u_r - u_l) / (dfl + dfr)
+            low = 0.5 * (p + floor)
+            p = nxt if nxt > low else low
+        return p
 
     @jit
     def two_shock_star(rho_l, u_l, rho0_l, c_l, rho_r, u_r, rho0_r, c_r):
@@ -87,28 +107,15 @@ def make_two_shock(iterations):
         rarefaction of density ratio e^(2a) it gives c (2 sinh a) for c (2a), off by
         a^2/6 relative. Newton from the acoustic guess; sqrt and division only, and
         every bound a select (no branch: the pair loop stays vectorised)."""
-        c2l, c2r = c_l * c_l, c_r * c_r
-        il, ir = 1.0 / c2l, 1.0 / c2r
-        kl, kr = il / rho_l, ir / rho_r
-        pl = c2l * (rho_l - rho0_l)
-        pr = c2r * (rho_r - rho0_r)
-        p, _ = acoustic_star(pl, u_l, rho_l * c_l, pr, u_r, rho_r * c_r)
-        fl_, fr_ = -rho0_l * c2l, -rho0_r * c2r
-        floor = fl_ if fl_ > fr_ else fr_
-        top = pl if pl > pr else pr
-        start = 0.5 * (floor + top)
-        p = p if p > start else start
-        for _ in range(iterations):
-            fl, dfl = _shock(p, pl, rho0_l, il, kl)
-            fr, dfr = _shock(p, pr, rho0_r, ir, kr)
-            nxt = p - (fl + fr + u_r - u_l) / (dfl + dfr)
-            low = 0.5 * (p + floor)
-            p = nxt if nxt > low else low
-        fl, _ = _shock(p, pl, rho0_l, il, kl)
-        fr, _ = _shock(p, pr, rho0_r, ir, kr)
+        il, ir = 1.0 / (c_l * c_l), 1.0 / (c_r * c_r)
+        pl = c_l * c_l * (rho_l - rho0_l)
+        pr = c_r * c_r * (rho_r - rho0_r)
+        p = two_shock_pressure(pl, u_l, rho_l, rho0_l, c_l, il, pr, u_r, rho_r, rho0_r, c_r, ir)
+        fl, _ = _shock(p, pl, rho0_l, il, rho_l)
+        fr, _ = _shock(p, pr, rho0_r, ir, rho_r)
         return p, 0.5 * (u_l + u_r) + 0.5 * (fr - fl)
 
-    return two_shock_star
+    return two_shock_star, two_shock_pressure
 
 
 #: the pair loop's two-shock solver: one Newton step from the acoustic guess. Converged
@@ -117,7 +124,7 @@ def make_two_shock(iterations):
 #: (al-glass-al: 17 ns per pair with 1 step, 90 with 2, 186 with 5), and the runs' plateaus
 #: agree to 1e-4 of p* with the exact solver's (tests/solver/test_riemann.py)
 TWO_SHOCK_STEPS = 1
-two_shock_star = make_two_shock(TWO_SHOCK_STEPS)
+two_shock_star, two_shock_pressure = make_two_shock(TWO_SHOCK_STEPS)
 
 
 @jit
