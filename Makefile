@@ -27,8 +27,11 @@ chromium:
 nginx:
 	@bash scripts/ensure-nginx
 
+# two pytest workers: one runs every test that times a server, a browser or runs
+# against each other, one after the other (tests/conftest.py: TIMED); the other the
+# physics, the clean-venv installs and the architecture checks beside it
 test: $(STAMP) chromium nginx
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n 2 --dist loadgroup
 
 # the quick loop for an edit: the solver's physics (two pytest workers) and the app's
 # behaviour (one: its queue tests time runs against each other), no browser, no

@@ -64,3 +64,18 @@ def guarded():
 def page(page):
     """The page, with every non-localhost request refused and problems recorded."""
     return guard(page)
+
+
+#: where a test times the server, a browser or runs against each other: these run one
+#: after the other on one pytest-xdist worker (make test: -n 2 --dist loadgroup), while
+#: the other worker takes the physics, the installs and the architecture checks
+TIMED = ("app", "browser", "server")
+#: of those, the ones that only install and serve (no timing): free to run beside
+UNTIMED = ("test_image.py",)
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        parts = item.path.parts
+        if len(parts) >= 2 and parts[-2] in TIMED and item.path.name not in UNTIMED:
+            item.add_marker(pytest.mark.xdist_group("timed"))
