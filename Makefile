@@ -27,9 +27,10 @@ chromium:
 nginx:
 	@bash scripts/ensure-nginx
 
-# two pytest workers: one runs every test that times a server, a browser or runs
-# against each other, one after the other (tests/conftest.py: TIMED); the other the
-# physics, the clean-venv installs and the architecture checks beside it
+# two pytest workers: the tests that time a server, a browser or runs against each
+# other one after the other on one, the cluster's (a room, a class) on the other, and
+# the physics, the clean-venv installs and the architecture checks beside them
+# (tests/conftest.py)
 test: $(STAMP) chromium nginx
 	$(BIN)/python -m pytest -q -n 2 --dist loadgroup
 

@@ -61,6 +61,9 @@ def load():
     import holoviews.operation.datashader  # noqa: F401
     if "bokeh" not in hv.Store.renderers:
         hv.extension("bokeh", logo=False)
+    # canvas, as every figure of the page (app/figures.py): HoloViews draws in WebGL by
+    # default, and the page would load Bokeh's WebGL bundle for the x-t and Study tabs
+    hv.renderer("bokeh").webgl = False
     return hv
 
 

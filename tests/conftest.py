@@ -66,16 +66,20 @@ def page(page):
     return guard(page)
 
 
-#: where a test times the server, a browser or runs against each other: these run one
-#: after the other on one pytest-xdist worker (make test: -n 2 --dist loadgroup), while
-#: the other worker takes the physics, the installs and the architecture checks
+#: where a test times a server, a browser or runs against each other: these run one after
+#: the other on one pytest-xdist worker (make test: -n 2 --dist loadgroup), the tests of
+#: the cluster (nginx and two processes: a room, a class) one after the other on the
+#: other, and the physics, the installs and the architecture checks beside them
 TIMED = ("app", "browser", "server")
-#: of those, the ones that only install and serve (no timing): free to run beside
+CLUSTER = ("test_room.py", "test_class.py")
+#: of the timed folders, the ones that only install and serve (no timing)
 UNTIMED = ("test_image.py",)
 
 
 def pytest_collection_modifyitems(config, items):
     for item in items:
         parts = item.path.parts
-        if len(parts) >= 2 and parts[-2] in TIMED and item.path.name not in UNTIMED:
+        if item.path.name in CLUSTER:
+            item.add_marker(pytest.mark.xdist_group("cluster"))
+        elif len(parts) >= 2 and parts[-2] in TIMED and item.path.name not in UNTIMED:
             item.add_marker(pytest.mark.xdist_group("timed"))
