@@ -131,8 +131,13 @@ def test_a_study_and_ten_sessions_at_once(monkeypatch):
     assert max(starts) < single
     assert all(rec.status == "done" for rec in recs[:9])
     assert recs[9].status == "cancelled"
+    # the Study yields to interactive runs, not to nothing: its next point completes once
+    # they are done (within a point's time of a busy machine, not starved out of existence)
+    end = time.perf_counter() + 60
+    while not job.results and not job.finished and time.perf_counter() < end:
+        time.sleep(0.01)
     studier.close(timeout=60)
-    assert job.results  # it advanced: a fair share, not starved out of existence
+    assert job.results, "the study never advanced"
 
 
 @pytest.mark.parametrize("how", ["close", "submit"])
