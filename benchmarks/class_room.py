@@ -53,20 +53,21 @@ def chromium_visitor(url, moves, every, cpus):
         page = local_only(browser.new_page(viewport={"width": 1280, "height": 720}))
         page.goto(f"{url}/explorer")
         page.wait_for_function("() => window.__sph1d && !window.__sph1d.state().playing", timeout=60000)
-        page.evaluate("""() => { window.__changes = [];
-          const src = Array.from(Bokeh.documents[0].all_models).find(m => m.type === 'ColumnDataSource'
-              && 'p' in m.data && 'material' in m.data);
-          src.change.connect(() => window.__changes.push(performance.now())); }""")
         box = control_input(page, "alpha_rho")
         for k in range(moves):
             start = time.perf_counter()
             last = player(page)["runs"]["main"]["run"]
-            n = page.evaluate("() => window.__changes.length")
+            n = page.evaluate("() => window.__sph1d.events.length")
             t0 = box.evaluate("(el, v) => { el.value = v; const t = performance.now(); "
                               "el.dispatchEvent(new Event('change')); return t }", str(round(1.5 + 0.01 * k, 2)))
-            page.wait_for_function(f"() => window.__changes.length > {n} && "
-                                   f"window.__sph1d.state().runs.main.run !== {last}", timeout=60000)
-            lat.append((page.evaluate(f"() => window.__changes[{n}]") - t0) / 1000)
+            # the new run's first frame drawn (the player's own event): the particles'
+            # source also changes with every frame of a run still playing
+            page.wait_for_function(f"() => window.__sph1d.state().runs.main.run !== {last} && "
+                                   f"window.__sph1d.events.slice({n}).some((e) => e[0] === 'drawn' "
+                                   f"&& e[1] === window.__sph1d.state().runs.main.run)", timeout=60000)
+            lat.append((page.evaluate(f"""() => {{ const run = window.__sph1d.state().runs.main.run;
+              return window.__sph1d.events.slice({n}).find((e) => e[0] === 'drawn' && e[1] === run)[2] }}""")
+                        - t0) / 1000)
             d0, s0 = page.evaluate("() => [window.__sph1d.draws(), performance.now()]")
             page.wait_for_timeout(2000)
             d1, s1 = page.evaluate("() => [window.__sph1d.draws(), performance.now()]")
@@ -117,7 +118,7 @@ def main():
               f"for {args.seconds:g} s ({args.procs} processes behind nginx):")
         print(f"  {students.summary(sts)}")
         print(f"  students' move -> first frames: {ms(lat_s)}")
-        print(f"  the chromium page: move -> first change of its particles {ms(lat)}; frames drawn per second "
+        print(f"  the chromium page: move -> the new run's first frame drawn {ms(lat)}; frames drawn per second "
               f"while its runs play: median {statistics.median(fps):.1f} [{min(fps):.1f}-{max(fps):.1f}]")
         print(f"  /liveness: {ms(probe.times)}, {len(probe.failures)} failures")
         per_move = cpu / n_moves
