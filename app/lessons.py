@@ -50,8 +50,9 @@ LESSONS = (
                    "continuity equation carries drifts from the one the particle spacing implies, so its "
                    "pressure is high. The Riemann SPH takes each particle's density from its neighbours' "
                    "spacing and pushes each pair apart by the contact pressure of a Riemann problem between "
-                   "their two states: its plateau sits on point 2, and its shocks are steeper. Its price, "
-                   "so far: the two particles at each side of the glass interface carry a pressure "
-                   "error of about 10%.",
+                   "their two states: its plateau sits on point 2, and its shocks are steeper. Look at "
+                   "the aluminium|glass interface too: the paper's SPH keeps a pressure blip of about 5% "
+                   "on the particles next to it; the Riemann SPH hands the pressure across the interface "
+                   "to each layer as its own edge would feel it, and shows none.",
     },
 )

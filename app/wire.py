@@ -29,6 +29,8 @@ import numpy as np
 #: the particle fields the page draws, in the order of the buffer
 FIELDS = ("x", "rho", "p", "u")
 LEVELS = 65535
+#: the smallest span quantised in LEVELS steps: below it a step is a subnormal float
+SMALLEST_SPAN = float(np.finfo(np.float64).tiny) * LEVELS
 #: zlib level: 1 compresses the default run in ~11 ms to ~1.3x the size of level 6
 #: (~29 ms); the worker thread pays it, and level 3 sits between
 LEVEL = 3
@@ -47,10 +49,13 @@ class Chunk:
 
 
 def _quantise(a):
-    """(q as uint16, lo, step) with a ~ lo + step * q."""
+    """(q as uint16, lo, step) with a ~ lo + step * q. A span whose step would be a
+    subnormal float (below SMALLEST_SPAN) is sent as its lowest value, off by less
+    than the span."""
     lo, hi = float(np.min(a)), float(np.max(a))
-    step = (hi - lo) / LEVELS if hi > lo else 1.0
-    q = np.rint((a - lo) / step).astype(np.uint16) if hi > lo else np.zeros(a.shape, np.uint16)
+    spread = hi - lo > SMALLEST_SPAN
+    step = (hi - lo) / LEVELS if spread else 1.0
+    q = np.rint((a - lo) / step).astype(np.uint16) if spread else np.zeros(a.shape, np.uint16)
     return q, lo, step
 
 

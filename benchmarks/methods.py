@@ -5,7 +5,8 @@ Prints:
   cases and the test case, both methods;
 - the gauge L1 against the Godunov reference (4,000 cells per length), n = 400, the
   four paper cases, a gap case and a four-layer stack with a thin soft layer
-  (cases/*.toml), both methods, and their ratio;
+  (cases/*.toml), both methods, and their ratio; the pressure blip at the layer-1|2
+  interface behind the shock against the reference, both methods;
 - ns per pair on al-glass-al (n = 400, t_end = 0.75, best of 5), both methods and the
   Riemann SPH's exact pair solver, with their ratio to the paper's loop.
 With --convergence, also the gauge L1 on al-glass-al for n = 100 ... 3200 (dt scaled
@@ -26,7 +27,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 import solver  # noqa: E402
-from solver.metrics import gauge_l1  # noqa: E402
+from solver.metrics import gauge_l1, interface_blips  # noqa: E402
 from solver.readouts import measure  # noqa: E402
 from solver.reference import reference  # noqa: E402
 
@@ -34,6 +35,8 @@ PAPER = ["al-glass-al", "al-carbon-al", "st-glass-st", "st-carbon-st"]
 L1_CASES = PAPER + [str(ROOT / "cases" / "al-glass-al-gap.toml"), str(ROOT / "cases" / "thin-soft-layer.toml")]
 METHODS = ("paper", "riemann")
 RESOLUTIONS = (100, 200, 400, 800, 1600, 3200)
+#: a time when every L1 case's first interface is behind the transmitted shock
+BLIP_AT = 0.45
 
 
 def plateaus():
@@ -50,15 +53,19 @@ def plateaus():
 
 
 def gauge_errors():
-    print("\ngauge L1 against the Godunov reference (4,000 cells per length), n = 400, gauges A / B / C ...")
-    print(f"{'case':<18}{'paper':>34}{'riemann':>34}{'ratio (max)':>13}")
+    print("\ngauge L1 against the Godunov reference (4,000 cells per length), n = 400, gauges A / B / C ...;")
+    print(f"and the pressure blip at the layer-1|2 interface at t = {BLIP_AT} (behind the shock), of p*")
+    print(f"{'case':<18}{'paper':>34}{'riemann':>34}{'ratio (max)':>13}{'blip paper':>12}{'riemann':>10}")
     for case in L1_CASES:
         cfg = solver.load_case(case)
         ref = reference(cfg, 4000)
-        l1 = {m: gauge_l1(solver.simulate(dataclasses.replace(cfg, method=m)), ref) for m in METHODS}
+        runs = {m: solver.simulate(dataclasses.replace(cfg, method=m)) for m in METHODS}
+        l1 = {m: gauge_l1(r, ref) for m, r in runs.items()}
+        blip = {m: interface_blips(r.frame_at(BLIP_AT), ref, r.config)[0] for m, r in runs.items()}
         ratio = max(l1["riemann"][g] / l1["paper"][g] for g in l1["paper"])
         text = {m: " / ".join(f"{v:.4f}" for v in l1[m].values()) for m in METHODS}
-        print(f"{Path(case).stem:<18}{text['paper']:>34}{text['riemann']:>34}{ratio:>13.2f}")
+        print(f"{Path(case).stem:<18}{text['paper']:>34}{text['riemann']:>34}{ratio:>13.2f}"
+              f"{100 * blip['paper']:>11.2f}%{100 * blip['riemann']:>9.2f}%")
 
 
 def speed():

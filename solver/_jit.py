@@ -41,3 +41,6 @@ if numba.config.CACHE_DIR and not os.path.basename(numba.config.CACHE_DIR).start
 FASTMATH = {"contract", "arcp", "nsz", "afn", "reassoc"}
 
 jit = numba.njit(nogil=True, cache=True, error_model="numpy", fastmath=FASTMATH)
+#: the same, inlined into its callers by Numba itself (a function that returns from
+#: several branches keeps LLVM from vectorising the loop that calls it otherwise)
+inline_jit = numba.njit(nogil=True, cache=True, error_model="numpy", fastmath=FASTMATH, inline="always")

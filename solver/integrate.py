@@ -132,6 +132,9 @@ def advance_riemann(x, rho, u_h, h, du, u, m, m_rho, f, body, group, rho0, c, n_
     last x, for its frame); ``u`` is scratch for u^k. Returns like ``advance``."""
     n = x.shape[0]
     work = np.empty((RIEMANN_ROWS, n))
+    for i in range(n):  # riemann_rates_into's 1/c^2 and -1/m
+        work[7, i] = 1.0 / (c[i] * c[i])
+        work[13, i] = -1.0 / m[i]
     pairs = 0
     for s in range(n_steps):
         if first and s == 0:

@@ -4,6 +4,7 @@ quantisation step, and a real run is a small fraction of its float32 size."""
 from types import SimpleNamespace
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
@@ -32,7 +33,8 @@ def test_any_values_come_back_to_half_a_step(n_f, n, data):
     for name in wire.FIELDS:
         half = wire.precision(chunk)[name]
         span = fields[name].max() - fields[name].min()
-        assert half == (0.5 * span / 65535 if span > 0 else 0.5)
+        # a span too small for a normal float step (hypothesis found 2e-311) is sent as constant
+        assert half == (pytest.approx(0.5 * span / 65535, rel=1e-12) if span > wire.SMALLEST_SPAN else 0.5)
         assert np.abs(out[name] - fields[name]).max() <= half * (1 + 1e-9) + 1e-12
     assert np.abs(out["gauge_u"] - gauges).max() <= 0.5 * (np.ptp(gauges, axis=0).max() / 65535) * (1 + 1e-9) + 1e-12
     np.testing.assert_array_equal(out["t"], 0.01 * np.arange(n_f))

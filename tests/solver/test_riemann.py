@@ -16,7 +16,7 @@ import pytest
 
 import solver
 from solver.exact import Side, star_state
-from solver.metrics import gauge_l1, impact_overshoot, momentum_drift
+from solver.metrics import gauge_l1, impact_overshoot, interface_blips, momentum_drift
 from solver.readouts import measure
 from solver.reference import reference
 from solver.riemann import acoustic_star, exact_star, make_two_shock, two_shock_star
@@ -153,6 +153,21 @@ def test_momentum_is_conserved_to_round_off(paper_runs, case):
     """Each pair's force is antisymmetric; what is left is the round-off of 6,000-9,000
     steps' sums (measured 3e-15 to 2.6e-14 of the projectile's momentum)."""
     assert momentum_drift(paper_runs[case]["riemann"]) < 1e-13
+
+
+@pytest.mark.parametrize("case", PAPER + ["test-case"])
+def test_no_pressure_blip_at_a_bonded_interface(paper_runs, case):
+    """Behind the transmitted shock, the particles within 3 of the layer-1|2 interface
+    carry the plateau: within 0.2% of p* of the Godunov reference (measured <= 0.04%,
+    R4 of rates_riemann.py; 7% and 12% on the test case and al-glass-al without it),
+    where the paper's method keeps 5.6% and 7.2% at al|glass and st|glass."""
+    at = 0.2 if case == "test-case" else 0.4
+    runs = paper_runs[case]
+    ref = reference(runs["riemann"].config, 4000)
+    blip = {m: interface_blips(r.frame_at(at), ref, r.config)[0] for m, r in runs.items()}
+    assert blip["riemann"] < 2e-3, blip
+    if case in ("al-glass-al", "st-glass-st"):
+        assert blip["paper"] > 0.04, blip
 
 
 def test_a_body_at_rest_stays_at_rest_and_its_free_surfaces_free():
