@@ -47,7 +47,7 @@ Per step, at the positions x^k (particles sorted in x, as for the paper's loop):
    Parshikov & Medin 2002). Each pair's term is antisymmetric (dW_ij is odd), so
    momentum is conserved to round-off. No artificial viscosity: the Riemann
    solver's upwinding is the dissipation.
-4. Bonded interfaces (R4, ``bonded_edges``): where two layers of different
+4. Bonded interfaces (R4, ``interfaces.py``): where two layers of different
    spacings meet, R3 at a uniform pressure leaves a force on the particles next
    to the interface (the kernel sums over two lattices do not cancel: 6% of the
    edge's own push for a spacing ratio of 1.23, and 1.2-5% with 2 V_i V_j or a
@@ -64,48 +64,40 @@ via a temporary. The kernel is evaluated once per pair: the density sweep keeps
 each pair's dW_ij for the force sweep of the same x and h (one force sweep per
 Riemann solver, whatever the kernel), and the two-shock solver's p* is computed
 from the reconstructed pressures with 1/c^2 per particle (no u*, which R3 does not
-use). R4 costs a few dozen scalar operations per interface per step (it reads the
-pairs' dW_ij from the density sweep). Scaling as ``rates.py``: x in L, u in u_impact, rho in the
+use). The own-body sum of R1 is the group's less the pairs across the impact
+contact (``_own_body_sums``), and an offset swept mostly outside the reach gets its
+forces pair by pair (``SPARSE``). R4 costs a few dozen scalar operations per
+interface per step (it reads the pairs' dW_ij from the density sweep). Scaling as ``rates.py``: x in L, u in u_impact, rho in the
 projectile's density, p in rho_ref u_impact^2.
 """
 
-import math
-
 import numpy as np
 
-from ._jit import inline_jit, jit
-from .kernels import w_dw, CUBIC, GAUSSIAN, PAIR_KERNELS, QUADRATIC, QUARTIC, TRUNCATED_GAUSSIAN, cubic, gaussian, quadratic, \
+from ._jit import jit
+from .kernels import CUBIC, GAUSSIAN, PAIR_KERNELS, QUADRATIC, QUARTIC, TRUNCATED_GAUSSIAN, cubic, gaussian, quadratic, \
     quartic, truncated_gaussian
 from .rates import pair_ranges
-from .riemann import acoustic_star, exact_star, two_shock_pressure
+from .interfaces import bonded_edges
+from .pair_pressure import ACOUSTIC, EXACT, RIEMANN_SOLVERS, TWO_SHOCK, minmod, p_acoustic, p_exact, \
+    p_two_shock, pair_pressure
 
-ACOUSTIC, TWO_SHOCK, EXACT = 0, 1, 2
-RIEMANN_SOLVERS = {"acoustic": ACOUSTIC, "two_shock": TWO_SHOCK, "exact": EXACT}
 
 #: rows of the scratch array of riemann_rates_into
 WORK_ROWS = 14
-
-
-@jit
-def minmod(a, b):
-    """The smaller in magnitude of a and b when they have the same sign, else 0."""
-    small = a if abs(a) < abs(b) else b
-    return small if a * b > 0.0 else 0.0
 
 
 def _make_density_sweep(pair_kernel):
     """The density sweep of one kernel: it also keeps each pair's dW_ij for the force."""
 
     @jit
-    def density_sweep(k, lo, hi, x, h, body, group, limit, n_all, n_own, dws, t_all, t_own):
-        """Add W_ij of the pairs (i, i + k), lo <= i < hi, inside the reach: to n_all
-        where i and j are of one density group, to n_own where they are of one body;
-        dW_ij/dx_i of every pair inside the reach (0 outside) into ``dws[:hi - lo]``.
-        Returns the pairs inside the reach."""
+    def density_sweep(k, lo, hi, x, h, group, limit, n_all, dws, t_all):
+        """Add W_ij of the pairs (i, i + k), lo <= i < hi, inside the reach to n_all
+        where i and j are of one density group; dW_ij/dx_i of every pair inside the
+        reach (0 outside) into ``dws[:hi - lo]``. Returns the pairs inside the reach."""
         a, b = slice(lo, hi), slice(lo + k, hi + k)
-        x_i, x_j, h_i, h_j, body_i, body_j = x[a], x[b], h[a], h[b], body[a], body[b]
+        x_i, x_j, h_i, h_j = x[a], x[b], h[a], h[b]
         g_i, g_j = group[a], group[b]
-        na_i, na_j, no_i, no_j = n_all[a], n_all[b], n_own[a], n_own[b]
+        na_i, na_j = n_all[a], n_all[b]
         pairs = 0
         for i in range(hi - lo):
             x_ij = x_i[i] - x_j[i]
@@ -114,42 +106,17 @@ def _make_density_sweep(pair_kernel):
             inside = -x_ij < limit * h_ij
             pairs += 1 if inside else 0
             w = w_ij if inside & (g_i[i] == g_j[i]) else 0.0
-            w_own = w if body_i[i] == body_j[i] else 0.0
             na_i[i] += w
-            no_i[i] += w_own
             t_all[i] = w
-            t_own[i] = w_own
             dws[i] = dw_ij if inside else 0.0
         for i in range(hi - lo):
             na_j[i] += t_all[i]
-            no_j[i] += t_own[i]
         return pairs
 
     return density_sweep
 
 
-def _make_pair_pressure(solver):
-    """p*_ij of one pair Riemann solver from the states reconstructed to the pair's
-    midpoint (R2)."""
-
-    @inline_jit
-    def pair_pressure(half, p_i, p_j, u_i, u_j, sp_i, sp_j, su_i, su_j, rho_i, rho_j, c_i, c_j,
-                      r0_i, r0_j, ic2_i, ic2_j):
-        dp, dv = 0.5 * (p_j - p_i), 0.5 * (u_j - u_i)
-        p_l, p_r = p_i + minmod(sp_i * half, dp), p_j - minmod(sp_j * half, dp)
-        u_l, u_r = u_i + minmod(su_i * half, dv), u_j - minmod(su_j * half, dv)
-        if solver == ACOUSTIC:
-            return acoustic_star(p_l, u_l, rho_i * c_i, p_r, u_r, rho_j * c_j)[0]
-        # the reconstructed states as densities of each side's EoS
-        rho_l, rho_r = r0_i + p_l * ic2_i, r0_j + p_r * ic2_j
-        if solver == TWO_SHOCK:
-            return two_shock_pressure(p_l, u_l, rho_l, r0_i, c_i, ic2_i, p_r, u_r, rho_r, r0_j, c_j, ic2_j)
-        return exact_star(rho_l, u_l, r0_i, c_i, rho_r, u_r, r0_j, c_j)[0]
-
-    return pair_pressure
-
-
-def _make_force_sweep(pair_pressure):
+def _make_force_sweep(star):
     """The force sweep (R3) of one pair Riemann solver; the kernel's dW_ij comes from
     the density sweep of the same positions and h."""
 
@@ -163,8 +130,8 @@ def _make_force_sweep(pair_pressure):
         r0_i, r0_j, ic2_i, ic2_j, du_i, du_j = rho0[a], rho0[b], ic2[a], ic2[b], du[a], du[b]
         for i in range(hi - lo):
             half = 0.5 * (x_j[i] - x_i[i])  # d/2 > 0
-            p_star = pair_pressure(half, p_i[i], p_j[i], u_i[i], u_j[i], sp_i[i], sp_j[i], su_i[i], su_j[i],
-                                   rho_i[i], rho_j[i], c_i[i], c_j[i], r0_i[i], r0_j[i], ic2_i[i], ic2_j[i])
+            p_star = star(half, p_i[i], p_j[i], u_i[i], u_j[i], sp_i[i], sp_j[i], su_i[i], su_j[i],
+                          rho_i[i], rho_j[i], c_i[i], c_j[i], r0_i[i], r0_j[i], ic2_i[i], ic2_j[i])
             f_ij = (v_i[i] + v_j[i]) * p_star * dws[i]
             du_i[i] += f_ij
             tu[i] = f_ij
@@ -178,13 +145,12 @@ _d_gauss, _d_cubic, _d_quartic, _d_quad, _d_trunc = (
     _make_density_sweep(PAIR_KERNELS[k]) for k in (GAUSSIAN, CUBIC, QUARTIC, QUADRATIC, TRUNCATED_GAUSSIAN))
 #: one force sweep per solver, whatever the kernel (the exact and acoustic solvers, which
 #: compare solvers, are for the Gaussian only: Config checks it)
-_p_two_shock, _p_acoustic, _p_exact = (_make_pair_pressure(s) for s in (TWO_SHOCK, ACOUSTIC, EXACT))
-_f_two_shock, _f_acoustic, _f_exact = (_make_force_sweep(s) for s in (_p_two_shock, _p_acoustic, _p_exact))
+_f_two_shock, _f_acoustic, _f_exact = (_make_force_sweep(s) for s in (p_two_shock, p_acoustic, p_exact))
 
 
 @jit
-def _density(kind, k, lo, hi, x, h, body, group, limit, n_all, n_own, dws, t_all, t_own):
-    args = (k, lo, hi, x, h, body, group, limit, n_all, n_own, dws, t_all, t_own)
+def _density(kind, k, lo, hi, x, h, group, limit, n_all, dws, t_all):
+    args = (k, lo, hi, x, h, group, limit, n_all, dws, t_all)
     if kind == GAUSSIAN:
         return _d_gauss(*args)
     if kind == CUBIC:
@@ -194,6 +160,44 @@ def _density(kind, k, lo, hi, x, h, body, group, limit, n_all, n_own, dws, t_all
     if kind == QUADRATIC:
         return _d_quad(*args)
     return _d_trunc(*args)
+
+
+@jit
+def _w(kind, x, inv_h):
+    """W(x, h) as the density sweep of ``kind`` computes it."""
+    if kind == GAUSSIAN:
+        return gaussian(x, inv_h)[0]
+    if kind == CUBIC:
+        return cubic(x, inv_h)[0]
+    if kind == QUARTIC:
+        return quartic(x, inv_h)[0]
+    if kind == QUADRATIC:
+        return quadratic(x, inv_h)[0]
+    return truncated_gaussian(x, inv_h)[0]
+
+
+@jit
+def _own_body_sums(kind, k_max, lo, hi, limit, x, h, body, group, n_all, n_own):
+    """n_own = n_all less the pairs of one group and two bodies (the projectile and
+    the first layer share a group): only pairs across a body change inside a group
+    differ, so they are taken out after the sweeps instead of summed twice in them.
+    Each such pair is taken at the first body change after i."""
+    n = x.shape[0]
+    for i in range(n):
+        n_own[i] = n_all[i]
+    for c in range(1, n):
+        if body[c] == body[c - 1] or group[c] != group[c - 1]:
+            continue
+        for k in range(1, k_max + 1):
+            for i in range(max(lo[k], c - k), min(hi[k], c)):
+                j = i + k
+                if body[i] == body[c - 1] and body[j] != body[i] and group[j] == group[i]:
+                    x_ij = x[i] - x[j]
+                    h_ij = 0.5 * (h[i] + h[j])
+                    if -x_ij < limit * h_ij:
+                        w = _w(kind, x_ij, 1.0 / h_ij)
+                        n_own[i] -= w
+                        n_own[j] -= w
 
 
 @jit
@@ -207,100 +211,22 @@ def _force(solver, k, lo, hi, x, u, p, rho, rho0, c, ic2, vol2, sp, su, dws, du,
         _f_acoustic(*args)
 
 
-@jit
-def _pressure(solver, i, j, x, u, p, rho, rho0, c, ic2, sp, su):
-    """p*_ij of the force sweep, for one pair (the bonded edges' pass)."""
-    half = 0.5 * (x[j] - x[i])
-    if solver == TWO_SHOCK:
-        return _p_two_shock(half, p[i], p[j], u[i], u[j], sp[i], sp[j], su[i], su[j], rho[i], rho[j],
-                            c[i], c[j], rho0[i], rho0[j], ic2[i], ic2[j])
-    if solver == EXACT:
-        return _p_exact(half, p[i], p[j], u[i], u[j], sp[i], sp[j], su[i], su[j], rho[i], rho[j],
-                        c[i], c[j], rho0[i], rho0[j], ic2[i], ic2[j])
-    return _p_acoustic(half, p[i], p[j], u[i], u[j], sp[i], sp[j], su[i], su[j], rho[i], rho[j],
-                       c[i], c[j], rho0[i], rho0[j], ic2[i], ic2[j])
+#: an offset whose swept pairs are more than SPARSE times its pairs inside the reach
+#: (the offsets above the bulk's: their range spans every interface where h jumps, 260
+#: swept for 10 inside at offset 5 on al-glass-al at t = 0.4) gets its force pair by pair
+SPARSE = 4
 
 
 @jit
-def _edge_push(kind, limit, vol2, h, step, shape):
-    """The own push of a layer's edge on its own uniform lattice (spacing V, h),
-    per unit pressure: ``shape[d]`` for the particle d spacings from the edge,
-    -sum_{q > d} 2 V^2 dW(q V) over the neighbours the edge cuts off (``step`` -1:
-    a right edge, they lie at +q V; +1: a left edge). Scale-free (h / V = eta):
-    about 0.82, 0.17, 0.008 of the whole, summing to 1 (Gaussian, eta = 1.2)."""
-    lim = limit if limit < 10.0 else 10.0  # every pair (all_pairs): the Gaussian's tail is e^-100 by 10 h
-    v = math.sqrt(vol2)
-    q = 1
-    while q * v < lim * h and q < shape.shape[0]:
-        shape[q] = -2.0 * vol2 * w_dw(kind, step * q * v, h)[1]
-        q += 1
-    missing, t_next = 0.0, 0.0  # shape[1 .. q - 1] hold the cut-off terms; now their tails
-    for d in range(q - 1, -1, -1):
-        t_d = shape[d] if d >= 1 else 0.0
-        missing += t_next
-        shape[d] = missing
-        t_next = t_d
-    return q
-
-
-@jit
-def bonded_edges(kind, solver, limit, k_max, lo, hi, dws, x, u, p, rho, rho0, c, ic2, vol2, sp, su, h, group,
-                 variable_h, eta, cross, shape, du):
-    """R4 at each bonded interface, where the density group changes between particles
-    b - 1 and b (the sums of ``du`` before the division by m). The pairs across it
-    keep their forces (R3), and each side gets the zero-sum correction
-
-        p*_c (G s_i / S - g_i),   g_i = sum over i's pairs across of (V_i^2 + V_j^2) dW_ij,
-
-    G the sum of g over the side, s_i = ``_edge_push`` of i's distance from the edge,
-    S their sum over the side, p*_c the pair Riemann pressure of (b - 1, b): the
-    pressure across the interface then acts on each side as that side's own edge
-    push (the force a uniform pressure puts on a layer's edge from inside it), so a
-    uniform pressure is in equilibrium on each layer's own lattice whatever the two
-    spacings (without it: a pressure blip of 7% of p* at alpha|beta, 12% at
-    al|glass). Each side's correction sums to zero: momentum stays round-off. With
-    variable h the shape is the lattice's of h = eta V, the same for every edge
-    (scale-free; s_i / S does not depend on the side's sign), computed once."""
-    n = x.shape[0]
-    reach = 0
-    for b in range(1, n):
-        if group[b] == group[b - 1]:
-            continue
-        left, right = group[b - 1], group[b]
-        for i in range(max(0, b - k_max), min(n, b + k_max)):
-            cross[i] = 0.0
-        total = 0.0
-        at = 0
-        for k in range(1, k_max + 1):  # the pairs across, with dW_ij from the density sweep
-            for i in range(max(lo[k], b - k), min(hi[k], b)):
-                j = i + k
-                if group[i] == left and group[j] == right:
-                    g_ij = (vol2[i] + vol2[j]) * dws[at + i - lo[k]]
-                    cross[i] += g_ij
-                    cross[j] += g_ij
-                    total += g_ij
-            at += hi[k] - lo[k]
-        if total == 0.0:
-            continue  # apart: no pair across
-        p_c = _pressure(solver, b - 1, b, x, u, p, rho, rho0, c, ic2, sp, su)
-        for side, first, step in ((left, b - 1, -1), (right, b, 1)):
-            if not variable_h:
-                reach = _edge_push(kind, limit, vol2[first], h[first], step, shape)
-            elif reach == 0:
-                reach = _edge_push(kind, limit, 1.0, eta, step, shape)
-            s_sum = 0.0
-            for d in range(k_max):
-                i = first + step * d
-                if i < 0 or i >= n or group[i] != side:
-                    break
-                s_sum += shape[d] if d < reach else 0.0
-            sign = 1.0 if step < 0 else -1.0
-            for d in range(k_max):
-                i = first + step * d
-                if i < 0 or i >= n or group[i] != side:
-                    break
-                s_i = shape[d] if d < reach else 0.0
-                du[i] += sign * p_c * (total * s_i / s_sum - cross[i])
+def _sparse_force(solver, k, lo, hi, x, u, p, rho, rho0, c, ic2, vol2, sp, su, dws, du):
+    """The force sweep's R3 for the pairs (i, i + k), lo <= i < hi, inside the reach
+    (dW_ij != 0), one by one."""
+    for i in range(hi - lo):
+        if dws[i] != 0.0:
+            a, b = lo + i, lo + i + k
+            f_ij = (vol2[a] + vol2[b]) * pair_pressure(solver, a, b, x, u, p, rho, rho0, c, ic2, sp, su) * dws[i]
+            du[a] += f_ij
+            du[b] -= f_ij
 
 
 @jit
@@ -324,22 +250,24 @@ def _ranges(work, x, h, cutoff, all_pairs):
 
 
 @jit
-def _number_density(kind, k_max, lo, hi, limit, x, h, body, group, n_all, n_own, t_all, t_own):
+def _number_density(kind, k_max, lo, hi, limit, x, h, body, group, n_all, n_own, t_all):
     """n_all and n_own (R1's sums); returns (every swept pair's dW_ij, offset k's from
     ``sum_{k' < k} (hi[k'] - lo[k'])`` on, for the force sweeps of the same x and h;
-    the pairs inside the reach)."""
+    the pairs inside the reach at each offset k; their total)."""
     total = 0
     for k in range(1, k_max + 1):
         total += hi[k] - lo[k]
     dws = np.empty(total)
     w0 = _self_weight(kind, 1.0)  # W(0, h) = W(0, 1) / h for every kernel
     for i in range(x.shape[0]):
-        n_all[i] = n_own[i] = w0 / h[i]
-    at = pairs = 0
+        n_all[i] = w0 / h[i]
+    inside = np.zeros(k_max + 1, np.int64)
+    at = 0
     for k in range(1, k_max + 1):
-        pairs += _density(kind, k, lo[k], hi[k], x, h, body, group, limit, n_all, n_own, dws[at:], t_all, t_own)
+        inside[k] = _density(kind, k, lo[k], hi[k], x, h, group, limit, n_all, dws[at:], t_all)
         at += hi[k] - lo[k]
-    return dws, pairs
+    _own_body_sums(kind, k_max, lo, hi, limit, x, h, body, group, n_all, n_own)
+    return dws, inside, inside.sum()
 
 
 @jit
@@ -347,7 +275,7 @@ def number_density_into(work, x, h, body, group, kind, cutoff, all_pairs, n_all,
     """n_all_i = sum_j W(x_ij, h_ij) over every particle, n_own_i over i's own body
     (i's own W(0, h_i) included in both)."""
     k_max, limit, lo, hi = _ranges(work, x, h, cutoff, all_pairs)
-    _number_density(kind, k_max, lo, hi, limit, x, h, body, group, n_all, n_own, work[9], work[10])
+    _number_density(kind, k_max, lo, hi, limit, x, h, body, group, n_all, n_own, work[9])
 
 
 @jit
@@ -368,7 +296,7 @@ def riemann_rates_into(work, x, u, h, m, m_rho, f, body, group, rho0, c, kind, s
     n = x.shape[0]
     p, vol2, sp, su, tu, ic2 = work[0], work[1], work[2], work[3], work[4], work[7]
     k_max, limit, lo, hi = _ranges(work, x, h, cutoff, all_pairs)
-    dws, pairs = _number_density(kind, k_max, lo, hi, limit, x, h, body, group, work[5], work[6], work[9], work[10])
+    dws, inside, pairs = _number_density(kind, k_max, lo, hi, limit, x, h, body, group, work[5], work[6], work[9])
     density_from(work[5], work[6], m_rho, f, rho)
     vol, inv_dx = work[5], work[6]  # free again: V = m / rho, and 1 / (x_{i+1} - x_i)
     for i in range(n):
@@ -386,7 +314,10 @@ def riemann_rates_into(work, x, u, h, m, m_rho, f, body, group, rho0, c, kind, s
         su[i] = minmod((u[i] - u[i - 1]) * inv_l, (u[i + 1] - u[i]) * inv_r)
     at = 0
     for k in range(1, k_max + 1):
-        _force(solver, k, lo[k], hi[k], x, u, p, rho, rho0, c, ic2, vol2, sp, su, dws[at:], du, tu)
+        if SPARSE * inside[k] < hi[k] - lo[k]:
+            _sparse_force(solver, k, lo[k], hi[k], x, u, p, rho, rho0, c, ic2, vol2, sp, su, dws[at:], du)
+        else:
+            _force(solver, k, lo[k], hi[k], x, u, p, rho, rho0, c, ic2, vol2, sp, su, dws[at:], du, tu)
         at += hi[k] - lo[k]
     bonded_edges(kind, solver, limit, k_max, lo, hi, dws, x, u, p, rho, rho0, c, ic2, vol2, sp, su, h, group,
                  variable_h, eta, tu, work[8], du)
