@@ -34,11 +34,12 @@ nginx:
 test: $(STAMP) chromium nginx
 	$(BIN)/python -m pytest -q -n 2 --dist loadgroup
 
-# the quick loop for an edit: the solver's physics (two pytest workers) and the app's
+# the quick loop for an edit: the solver's physics (two pytest workers, a file each: its
+# module fixtures run once) and the app's
 # behaviour (one: its queue tests time runs against each other), no browser, no
 # server, no clean-venv installs
 check: $(STAMP)
-	$(BIN)/python -m pytest -q -n 2 -m "not install" tests/solver tests/test_architecture.py
+	$(BIN)/python -m pytest -q -n 2 --dist loadfile -m "not install" tests/solver tests/test_architecture.py
 	$(BIN)/python -m pytest -q tests/app
 
 # everything but the real browsers and the clean-venv installs

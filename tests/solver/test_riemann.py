@@ -163,7 +163,7 @@ def test_no_pressure_blip_at_a_bonded_interface(paper_runs, case):
     where the paper's method keeps 5.6% and 7.2% at al|glass and st|glass."""
     at = 0.2 if case == "test-case" else 0.4
     runs = paper_runs[case]
-    ref = reference(runs["riemann"].config, 4000)
+    ref = reference(dataclasses.replace(runs["riemann"].config, t_end=at), 2000)
     blip = {m: interface_blips(r.frame_at(at), ref, r.config)[0] for m, r in runs.items()}
     assert blip["riemann"] < 2e-3, blip
     if case in ("al-glass-al", "st-glass-st"):
