@@ -35,9 +35,8 @@ test: $(STAMP) chromium nginx
 	$(BIN)/python -m pytest -q -n 2 --dist loadgroup
 
 # the quick loop for an edit: the solver's physics (two pytest workers, a file each: its
-# module fixtures run once) and the app's
-# behaviour (one: its queue tests time runs against each other), no browser, no
-# server, no clean-venv installs
+# module fixtures run once) and the app's behaviour (one: its queue tests time runs
+# against each other), no browser, no server, no clean-venv installs
 check: $(STAMP)
 	$(BIN)/python -m pytest -q -n 2 --dist loadfile -m "not install" tests/solver tests/test_architecture.py
 	$(BIN)/python -m pytest -q tests/app
