@@ -83,16 +83,13 @@ def bonded_edges(kind, solver, limit, k_max, lo, hi, dws, x, u, p, rho, rho0, c,
                 reach = _edge_push(kind, limit, vol2[first], h[first], step, shape)
             elif reach == 0:
                 reach = _edge_push(kind, limit, 1.0, eta, step, shape)
+            count = 0  # the side's particles within k_max of the edge
+            while count < k_max and 0 <= first + step * count < n and group[first + step * count] == side:
+                count += 1
             s_sum = 0.0
-            for d in range(k_max):
-                i = first + step * d
-                if i < 0 or i >= n or group[i] != side:
-                    break
-                s_sum += shape[d] if d < reach else 0.0
+            for d in range(min(count, reach)):
+                s_sum += shape[d]
             sign = 1.0 if step < 0 else -1.0
-            for d in range(k_max):
-                i = first + step * d
-                if i < 0 or i >= n or group[i] != side:
-                    break
+            for d in range(count):
                 s_i = shape[d] if d < reach else 0.0
-                du[i] += sign * p_c * (total * s_i / s_sum - cross[i])
+                du[first + step * d] += sign * p_c * (total * s_i / s_sum - cross[first + step * d])

@@ -67,8 +67,9 @@ from the reconstructed pressures with 1/c^2 per particle (no u*, which R3 does n
 use). The own-body sum of R1 is the group's less the pairs across the impact
 contact (``_own_body_sums``), and an offset swept mostly outside the reach gets its
 forces pair by pair (``SPARSE``). R4 costs a few dozen scalar operations per
-interface per step (it reads the pairs' dW_ij from the density sweep). Scaling as ``rates.py``: x in L, u in u_impact, rho in the
-projectile's density, p in rho_ref u_impact^2.
+interface per step (it reads the pairs' dW_ij from the density sweep). Scaling as
+``rates.py``: x in L, u in u_impact, rho in the projectile's density, p in
+rho_ref u_impact^2.
 """
 
 import numpy as np
@@ -230,20 +231,6 @@ def _sparse_force(solver, k, lo, hi, x, u, p, rho, rho0, c, ic2, vol2, sp, su, d
 
 
 @jit
-def _self_weight(kind, h):
-    """W(0, h) of the kernel ``kind``."""
-    if kind == GAUSSIAN:
-        return gaussian(0.0, 1.0 / h)[0]
-    if kind == CUBIC:
-        return cubic(0.0, 1.0 / h)[0]
-    if kind == QUARTIC:
-        return quartic(0.0, 1.0 / h)[0]
-    if kind == QUADRATIC:
-        return quadratic(0.0, 1.0 / h)[0]
-    return truncated_gaussian(0.0, 1.0 / h)[0]
-
-
-@jit
 def _ranges(work, x, h, cutoff, all_pairs):
     """(K, limit, lo, hi): the sweeps' ranges, as the paper's loop's (rates.pair_ranges)."""
     return pair_ranges(work[11], work[12], x, h, cutoff, all_pairs, work[9], work[10])
@@ -258,7 +245,7 @@ def _number_density(kind, k_max, lo, hi, limit, x, h, body, group, n_all, n_own,
     for k in range(1, k_max + 1):
         total += hi[k] - lo[k]
     dws = np.empty(total)
-    w0 = _self_weight(kind, 1.0)  # W(0, h) = W(0, 1) / h for every kernel
+    w0 = _w(kind, 0.0, 1.0)  # W(0, h) = W(0, 1) / h for every kernel
     for i in range(x.shape[0]):
         n_all[i] = w0 / h[i]
     inside = np.zeros(k_max + 1, np.int64)
