@@ -15,9 +15,10 @@ plays as far as it has arrived.
 
 Delivery is event-driven, not a periodic tick: a record's worker calls
 ``_wake`` after each chunk, which schedules one ``flush`` on the session's event
-loop; ``flush`` sends what the page lacks, a message per role. With no browser
-attached (tests, a page built ahead of its visitor) nothing is sent, and the
-page's hello (app.player) asks for what it has not got.
+loop (safely from the worker's thread: app.serving.loop); ``flush`` sends what
+the page lacks, a message per role. With no browser attached (tests, a page
+built ahead of its visitor) nothing is sent, and the page's hello (app.player)
+asks for what it has not got.
 """
 
 import logging
@@ -26,11 +27,15 @@ import time
 
 from .serving import compute, store as stores
 from .serving.compute import Runner
+from .serving.loop import next_tick
 
 log = logging.getLogger(__name__)
 ROLES = ("main", "twin", "ref")
 #: a new run not on the page this long after it was asked for: say why in the status line
 QUIET_MS = 60
+#: a flush scheduled this long ago that has not run is scheduled again (none is lost since
+#: app.serving.loop; this keeps a page from stalling if a toolkit ever drops one)
+RESCHEDULE_S = 1.0
 
 
 class _Role:
@@ -60,7 +65,7 @@ class RunControl:
         keep = lambda job: getattr(job, "followed_by_others", lambda fn: False)(self._wake)  # noqa: E731
         self.roles = {r: _Role(r, Runner(f"sph1d-{r}", gate=gate, stop_also=page_left, keep=keep)) for r in ROLES}
         self._lock = threading.Lock()
-        self._scheduled = False
+        self._scheduled = 0.0  # when the pending flush was asked for (0: none is)
         self.closed = False
         self.gate = gate
 
@@ -139,19 +144,19 @@ class RunControl:
         """From a record's worker: a chunk or the end. One flush is scheduled on the loop."""
         if self.closed or self.doc is None or not self.player.ready:
             return
+        now = time.monotonic()
         with self._lock:
-            if self._scheduled:
+            # one flush at a time; a flush asked for this long ago and not run is not waited for
+            if self._scheduled and now - self._scheduled < RESCHEDULE_S:
                 return
-            self._scheduled = True
-        try:
-            self.doc.add_next_tick_callback(self._flush_scheduled)
-        except Exception:  # the session's document is gone: nothing to show it to
+            self._scheduled = now
+        if not next_tick(self.doc, self._flush_scheduled):  # the page is gone: nothing to show it to
             with self._lock:
-                self._scheduled = False
+                self._scheduled = 0.0
 
     def _flush_scheduled(self):
         with self._lock:
-            self._scheduled = False
+            self._scheduled = 0.0
         # as the session's own document, Panel sends the player's messages at once (else it
         # queues each in another next-tick callback, which holds the message's ~0.1 MB of
         # frames until the cyclic collector runs)

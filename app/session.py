@@ -32,6 +32,7 @@ from .readouts_view import beside_html, conservation_html, readouts_html
 from .records import BatchRecord, ReferenceRecord, RunRecord
 from .runs import RunControl
 from .serving.compute import Runner
+from .serving.loop import next_tick
 from .serving.memory import release_memory_soon
 from .serving import store as stores
 from .settings import CURRENT, REAL_CASES, Settings, method_label
@@ -326,7 +327,7 @@ class Explorer(Links, Settings):
 
     def _compare_progress(self, job):
         if self._doc is not None and self._doc.session_context is not None:
-            self._doc.add_next_tick_callback(lambda: self.show_compare(job))
+            next_tick(self._doc, lambda: self.show_compare(job))
 
     def show_compare(self, job=None):
         job = job or self._compare

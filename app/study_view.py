@@ -28,6 +28,7 @@ from solver.study.measure import STATUS_NAMES
 
 from .records import StudyRecord
 from .serving.compute import GATE, Runner
+from .serving.loop import next_tick
 
 log = logging.getLogger(__name__)
 
@@ -239,7 +240,7 @@ class StudyView(param.Parameterized):
         """From the study's worker: new results; the map is updated on the session's loop."""
         doc = getattr(self.explorer, "_doc", None)
         if job is self.job and doc is not None and doc.session_context is not None:
-            doc.add_next_tick_callback(self.tick)
+            next_tick(doc, self.tick)
 
     def tick(self):
         """On the session's loop: move new results onto the map (tests call it directly)."""

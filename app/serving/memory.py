@@ -10,6 +10,7 @@ import contextvars
 import ctypes
 import gc
 import logging
+import sys
 import time
 
 # under Bokeh's server logger, as app.serving.pool's lines
@@ -145,16 +146,82 @@ def _release():
         ctypes.CDLL(None).malloc_trim(0)
     except (OSError, AttributeError):  # not glibc: the memory stays with the process
         pass
+    counts = held()
     log.info("memory given back: %d pages alive, %d in the pool and %d in open sessions, "
-             "%d runs held beyond the pinned", *held())
+             "%d runs held beyond the pinned", *counts)
+    if counts[0] > counts[1] + counts[2]:
+        leaked = leaked_pages()
+        for doc in leaked:
+            log.warning("leaked page %x held by: %s", id(doc), " <- ".join(holders(doc, skip=leaked)))
 
 
-_expected = {"pages": lambda: (0, 0)}
+_expected = {"pages": lambda: (0, 0), "known": lambda: ()}
 
 
-def count_pages(pages):
-    """Register ``pages()`` -> (documents in the page pool, sessions open) (app.serving.pool)."""
-    _expected["pages"] = pages
+def count_pages(pages, known=lambda: ()):
+    """Register ``pages()`` -> (documents in the page pool, sessions open) and ``known()``
+    -> those documents (app.serving.pool)."""
+    _expected["pages"], _expected["known"] = pages, known
+
+
+def leaked_pages():
+    """The Bokeh documents alive that are neither in the page pool nor an open session's."""
+    from bokeh.document import Document
+    known = {id(d) for d in _expected["known"]()}
+    return [o for o in gc.get_objects() if type(o) is Document and id(o) not in known]
+
+
+def holders(obj, skip=()):
+    """The shortest chain of referrers from ``obj`` to what holds it: a module, a class, a
+    frame, or an object no tracked object refers to (held from C: a thread, the event
+    loop's handles). Each link: its type and, for a function or a frame, its name. Built
+    from one map of every tracked object's referents (~1-2 s with the pools full): logged
+    only when a release finds a leaked page."""
+    import collections
+    import types
+    objects = gc.get_objects()
+    ignore = {id(objects), id(skip), *map(id, skip), id(sys._getframe())}
+    back = collections.defaultdict(list)
+    for o in objects:
+        if id(o) in ignore:
+            continue
+        for r in gc.get_referents(o):
+            back[id(r)].append(o)
+    del objects
+    step = {id(obj): None}
+    queue = collections.deque([obj])
+    end = None
+    while queue:
+        o = queue.popleft()
+        refs = [r for r in back.get(id(o), ()) if id(r) not in ignore]
+        if o is not obj and (not refs or isinstance(o, (types.ModuleType, type, types.FrameType))):
+            end = o
+            break
+        for r in refs:
+            if id(r) not in step:
+                step[id(r)] = o
+                queue.append(r)
+    chain = []
+    while end is not None and end is not obj:
+        chain.append(_describe(end))
+        end = step[id(end)]
+    return chain[::-1] or ["nothing tracked (a cycle the collector could not free)"]
+
+
+def _describe(obj):
+    import types
+    if isinstance(obj, types.FunctionType):
+        return f"function {obj.__qualname__}"
+    if isinstance(obj, types.FrameType):
+        return f"frame {obj.f_code.co_name} ({obj.f_code.co_filename}:{obj.f_lineno})"
+    if isinstance(obj, types.CellType):
+        return "cell"
+    if isinstance(obj, dict):
+        keys = list(obj)[:4]
+        return f"dict {keys}"
+    if isinstance(obj, (list, tuple, set)):
+        return f"{type(obj).__name__}[{len(obj)}]"
+    return type(obj).__qualname__
 
 
 def held():

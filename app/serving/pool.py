@@ -146,11 +146,16 @@ class PagePool:
         self.built = self.served = self.failed = 0
         self._scheduled = False
         self._due = 0.0
-        memory.count_pages(self.pages)
+        memory.count_pages(self.pages, self.known)
 
     def pages(self):
         """(documents in the pool, sessions open): the pages this process should hold."""
         return len(self.docs), len(getattr(self.context, "_sessions", {}))
+
+    def known(self):
+        """The documents of the pool and of the open sessions."""
+        sessions = getattr(self.context, "_sessions", {})
+        return [*self.docs, *(s.document for s in list(sessions.values()))]
 
     # ----- filling -------------------------------------------------------
     def schedule(self, delay=0.0):

@@ -45,6 +45,10 @@ class Served:
         """What the server has written (its log file)."""
         return server_log(self.proc)
 
+    def leaks(self):
+        """The log's "leaked page ... held by" lines (app.serving.memory): what held a page."""
+        return [line for line in self.log().splitlines() if "leaked page" in line]
+
     def steady_threads(self, hold=2.5, timeout=20.0):
         """The thread count once it has not changed for ``hold`` seconds."""
         end = time.time() + timeout

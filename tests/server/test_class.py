@@ -83,7 +83,7 @@ def test_an_active_class_is_served_and_its_memory_given_back(cluster, context, g
           f"{last}; resident memory {[round(b) for b in before]} MB before, {[round(a) for a in after]} MB "
           f"once the pools refilled")
     assert None not in last, "no memory release after the class left"
-    assert [alive - pool - open_ for alive, pool, open_, _ in last] == [0, 0]
+    assert [alive - pool - open_ for alive, pool, open_, _ in last] == [0, 0], [s.leaks() for s in served]
     assert [runs for *_, runs in last] == [0, 0]
     # the pools' refill is new pages (~3 MB each); the class's own memory, a few MB a
     # process (+22 to +60 MB measured: malloc's fragments), not 30 pages' worth

@@ -245,7 +245,7 @@ def test_100_visitors_over_60_s_are_served_and_the_server_gives_back_threads_and
           f"{[round(b) for b in before]}), threads {after_threads} (before {threads})")
     assert after_threads == threads
     assert None not in last, "no memory release after the crowd left"
-    assert [alive - pool_ - open_ for alive, pool_, open_, _ in last] == [0, 0]
+    assert [alive - pool_ - open_ for alive, pool_, open_, _ in last] == [0, 0], [s.leaks() for s in served]
     assert [runs for *_, runs in last] == [0, 0]
     # what is left is malloc's fragments and the pools' new pages, not 100 pages' worth
     # (~3 MB each, measured above)
