@@ -66,7 +66,8 @@ def test_an_active_class_is_served_and_its_memory_given_back(cluster, context, g
           f"max {t.max():.0f} ms; server CPU {cpu:.1f} s over {seconds:.0f} s for {N * MOVES + len(mine)} moves "
           f"({cpu / (N * MOVES + len(mine)):.3f} s per move, idle pages included)")
     assert [s.error for s in sts if s.error] == []
-    assert sum(len(s.lost()) for s in sts) == 0  # each run completed, or its own student's next replaced it
+    # each run completed, or its own student's next replaced it
+    assert [(k, m.value, m.run, m.status) for k, s in enumerate(sts) for m in s.lost()] == []
     assert all(s.latencies for s in sts) and len(lat) == len(mine) == 3
     assert probe.failures == [] and max(probe.times) < 5.0
     assert_clean(page)

@@ -140,6 +140,13 @@ async def student(base_url, name, values, every, query="", timeout=60.0, wait_la
                         for m in pending:
                             m.run = run
                         pending[-1].first_at = time.perf_counter()
+                    elif st.moves:
+                        # a session's runs come in the order they were asked for: a new run after
+                        # every move had one is the newest move's (the one it had was the run of
+                        # the move before, whose first chunk crossed the newest move on its way;
+                        # seen when the server was slower than a move per 5 s)
+                        st.moves[-1].run, st.moves[-1].first_at = run, time.perf_counter()
+                        st.moves[-1].status = st.done.get(run)
                 if isinstance(data.get("done"), dict):
                     st.done[run] = data["done"].get("status")
                     for m in st.moves:
