@@ -106,8 +106,9 @@ def _tabs(explorer):
         sizing_mode="stretch_width")
     readouts = ReadoutsView(sizing_mode="stretch_width", css_classes=["sph1d-readouts-pane"])
     study = pn.Column(sizing_mode="stretch_width")
+    # dynamic: a tab's contents reach the page when it is first opened, not with the page
     tabs = pn.Tabs(("Wave readouts", readouts), ("x-t diagram", live.xt.pane), ("Compare", compare_block),
-                   ("Study", study), sizing_mode="stretch_width", css_classes=["sph1d-tabs"])
+                   ("Study", study), sizing_mode="stretch_width", css_classes=["sph1d-tabs"], dynamic=True)
     build = {1: live.xt.open, 2: live.ensure_compare,
              3: lambda: study.objects or study.append(explorer.study.panel())}
     tabs.param.watch(lambda e: build.get(e.new, lambda: None)(), "active")

@@ -6,6 +6,7 @@ our toolkit costs a new chromium here before it holds any of the explorer's cont
 - ``bokeh serve`` of one figure (440 points, Bokeh's default tools): BokehJS alone;
 - ``bokeh serve`` of four such figures (the explorer's first screen has four);
 - ``panel serve`` of one figure in a Panel pane: Panel's scripts on top of BokehJS;
+- ``panel serve`` of the four figures in a Panel Column: Panel's cost to a page of four;
 - the explorer as ``make serve`` serves a visitor (one process, warmed, page pool full).
 Each visit is a fresh browser context (a new visitor: nothing cached), 1280x720, and
 the first frame is benchmarks/room.py's: the profile data in the page and every view
@@ -81,7 +82,8 @@ def main():
     try:
         for label, tool, script in (("bokeh serve, one figure", "bokeh", "one_figure.py"),
                                     ("bokeh serve, four figures", "bokeh", "four_figures.py"),
-                                    ("panel serve, one figure", "panel", "one_panel.py")):
+                                    ("panel serve, one figure", "panel", "one_panel.py"),
+                                    ("panel serve, four figures", "panel", "four_panel.py")):
             proc, url = serve(tool, script, free_port())
             floors.append(proc)
             pages[label] = url
