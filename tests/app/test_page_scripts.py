@@ -21,25 +21,35 @@ def _scripts(doc):
 
 @pytest.fixture
 def opened_page(built_page):
-    """The explorer's page with every part that is built on demand built and shown."""
+    """The explorer's page with the twin shown, and a function that opens tab k (its
+    contents built and in the document: the tabs send a tab when it is opened)."""
     with built_page() as (doc, e, page):
+        tabs = page.select(pn.Tabs)[0]
+
+        def open_tab(k):
+            with set_curdoc(doc):
+                tabs.active = k
+            return tabs
+
         with set_curdoc(doc):
-            for tabs in page.select(pn.Tabs):
-                for k in range(len(tabs)):
-                    tabs.active = k
             e.side_by_side = True
-        yield doc, page
+        yield doc, page, open_tab
 
 
 def test_the_opened_page_draws_no_webgl_and_its_scripts_leave_that_bundle_out(opened_page):
-    doc, page = opened_page
-    assert page.select(pn.Tabs)[0].active == 3
-    assert list(doc.select({"type": DataTable})) == [] and len(doc.models) > 400  # every hidden part built
-    scripts = _scripts(doc)
-    assert {"bokeh.min.js", "bokeh-widgets.min.js", "panel.min.js"} <= set(scripts)
-    # the tables bundle stays where Panel asks for it: Panel 1.9's panel.min.js needs it to load
-    assert ("bokeh-tables.min.js" in scripts) == (Version(pn.__version__) < Version("1.10"))
-    assert "bokeh-gl.min.js" not in scripts
+    doc, page, open_tab = opened_page
+    sizes = []
+    for k in range(4):  # each hidden part built and shown in turn
+        tabs = open_tab(k)
+        assert tabs.active == k and list(doc.select({"type": DataTable})) == []
+        sizes.append(len(doc.models))
+        scripts = _scripts(doc)
+        assert {"bokeh.min.js", "bokeh-widgets.min.js", "panel.min.js"} <= set(scripts)
+        # the tables bundle stays where Panel asks for it: Panel 1.9's panel.min.js needs it to load
+        assert ("bokeh-tables.min.js" in scripts) == (Version(pn.__version__) < Version("1.10"))
+        assert "bokeh-gl.min.js" not in scripts
+    print("document models with each tab open:", sizes)
+    assert max(sizes) > 350 and len(set(sizes)) > 1  # the tabs' contents came and went with them
 
 
 def test_a_page_with_a_webgl_plot_gets_the_webgl_bundle():
