@@ -144,3 +144,28 @@ def test_panels_busy_cleanup_task_starts_without_a_page(monkeypatch):
     started, again, running, freed = asyncio.run(main())
     assert (started, again, running) == (True, False, True)
     assert freed  # the page the task was started from is gone once nothing else holds it
+
+
+def test_a_leaked_page_is_found_and_what_holds_it_is_named(monkeypatch):
+    """A document neither in the pool nor an open session's, held by a module's list
+    through a closure: ``leaked_pages`` finds it and ``holders`` names the chain."""
+    import sys
+    import types
+
+    from bokeh.document import Document
+    pooled = Document()
+    monkeypatch.setattr(memory, "_expected", {"pages": lambda: (1, 0), "known": lambda: [pooled]})
+    holder = types.ModuleType("sph1d_test_holder")
+    monkeypatch.setitem(sys.modules, holder.__name__, holder)
+
+    def keep(doc):
+        return lambda: doc
+
+    leaked_doc = Document()
+    holder.callbacks = [keep(leaked_doc)]
+    leaked = memory.leaked_pages()
+    ids = {id(d) for d in leaked}  # (the test process may hold documents of its own)
+    assert id(leaked_doc) in ids and id(pooled) not in ids  # the pooled one is known
+    chain = memory.holders(leaked_doc, skip=leaked)
+    assert chain[0] == "cell" and chain[-1] == "module"
+    assert any("keep.<locals>.<lambda>" in link for link in chain)
