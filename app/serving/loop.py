@@ -17,7 +17,6 @@ thread-safe) and adds the callback there, where the hold is never half-way.
 """
 
 import asyncio
-import weakref
 
 
 def _loop_of(doc):
@@ -45,14 +44,12 @@ def next_tick(doc, callback):
         except (RuntimeError, AttributeError):  # destroyed: Bokeh's RuntimeError, or its callbacks gone
             return False
         return True
-    # a weak reference: a page closed meanwhile is not kept for the hop
-    loop.add_callback(_add, weakref.ref(doc), callback)
+    loop.add_callback(_add, doc, callback)  # run at the loop's next iteration
     return True
 
 
-def _add(ref, callback):
-    doc = ref()
-    if doc is None or doc.session_context is None:
+def _add(doc, callback):
+    if doc.session_context is None:  # the session ended meanwhile
         return
     try:
         doc.add_next_tick_callback(callback)
