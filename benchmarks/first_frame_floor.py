@@ -19,6 +19,7 @@ Run: python benchmarks/first_frame_floor.py [--visits 8] [--gap 4]
 """
 
 import argparse
+import contextlib
 import statistics
 import subprocess
 import sys
@@ -72,24 +73,45 @@ def visit(browser, url):
         ctx.close()
 
 
+#: (label, tool, script) of the toolkit's own pages (benchmarks/floor)
+FLOORS = (("bokeh serve, one figure", "bokeh", "one_figure.py"),
+          ("bokeh serve, four figures", "bokeh", "four_figures.py"),
+          ("panel serve, one figure", "panel", "one_panel.py"),
+          ("panel serve, four figures", "panel", "four_panel.py"))
+EXPLORER = "the explorer (make serve's process)"
+
+
+@contextlib.contextmanager
+def served(wanted=lambda label: True):
+    """{label: url} of the floor pages and the explorer (warmed, its pool full) that
+    ``wanted(label)`` picks, each on a server of its own, stopped on leaving."""
+    floors, explorer, pages = [], None, {}
+    try:
+        for label, tool, script in FLOORS:
+            if wanted(label):
+                proc, url = serve(tool, script, free_port())
+                floors.append(proc)
+                pages[label] = url
+        if wanted(EXPLORER):
+            explorer = start_server(free_port())
+            wait_pool_full(explorer)
+            pages[EXPLORER] = f"http://localhost:{explorer.port}/explorer"
+        yield pages
+    finally:
+        for proc in floors:
+            proc.terminate()
+            proc.wait(10)
+        if explorer is not None:
+            stop_server(explorer)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--visits", type=int, default=8, help="visits per page (default 8)")
     parser.add_argument("--gap", type=float, default=4.0, help="seconds between visits (default 4)")
     args = parser.parse_args()
     from playwright.sync_api import sync_playwright
-    floors, explorer, pages = [], None, {}
-    try:
-        for label, tool, script in (("bokeh serve, one figure", "bokeh", "one_figure.py"),
-                                    ("bokeh serve, four figures", "bokeh", "four_figures.py"),
-                                    ("panel serve, one figure", "panel", "one_panel.py"),
-                                    ("panel serve, four figures", "panel", "four_panel.py")):
-            proc, url = serve(tool, script, free_port())
-            floors.append(proc)
-            pages[label] = url
-        explorer = start_server(free_port())
-        wait_pool_full(explorer)
-        pages["the explorer (make serve's process)"] = f"http://localhost:{explorer.port}/explorer"
+    with served() as pages:
         results = {label: [] for label in pages}
         with sync_playwright() as p:
             browser = launch(p)
@@ -100,12 +122,6 @@ def main():
                     time.sleep(args.gap)
                     results[label].append(visit(browser, url))
             browser.close()
-    finally:
-        for proc in floors:
-            proc.terminate()
-            proc.wait(10)
-        if explorer is not None:
-            stop_server(explorer)
     print(f"navigation -> first frame, chromium 1280x720, {args.visits} new visitors per page, "
           f"alternated ({time.strftime('%Y-%m-%d %H:%M')}):")
     for label, rows in results.items():

@@ -22,9 +22,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from app.serving.server import free_port, start_server, stop_server, wait_pool_full  # noqa: E402
 from browsers import launch, local_only  # noqa: E402
-from first_frame_floor import serve  # noqa: E402
+from first_frame_floor import EXPLORER, served  # noqa: E402
 from room import FIRST_FRAME  # noqa: E402
 
 CATEGORIES = ("devtools.timeline,v8,blink,blink.user_timing,loading,disabled-by-default-devtools.timeline,"
@@ -204,18 +203,8 @@ def main():
     parser.add_argument("--timeline", action="store_true", help="print the first visit's timeline")
     args = parser.parse_args()
     from playwright.sync_api import sync_playwright
-    procs, explorer, pages = [], None, {}
-    try:
-        for label, tool, script in (("bokeh serve, four figures", "bokeh", "four_figures.py"),
-                                    ("panel serve, four figures", "panel", "four_panel.py")):
-            if args.only in label:
-                proc, url = serve(tool, script, free_port())
-                procs.append(proc)
-                pages[label] = url
-        if args.only in "the explorer":
-            explorer = start_server(free_port())
-            wait_pool_full(explorer)
-            pages["the explorer"] = f"http://localhost:{explorer.port}/explorer"
+    wanted = lambda label: ("four figures" in label or label == EXPLORER) and args.only in label  # noqa: E731
+    with served(wanted) as pages:
         with sync_playwright() as p:
             browser = launch(p)
             for label, url in pages.items():
@@ -237,12 +226,6 @@ def main():
                 for name, v in scripts.most_common(args.top):
                     print(f"    {v / n:6.0f}  {name}")
             browser.close()
-    finally:
-        for proc in procs:
-            proc.terminate()
-            proc.wait(10)
-        if explorer is not None:
-            stop_server(explorer)
 
 
 if __name__ == "__main__":
