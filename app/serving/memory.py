@@ -6,12 +6,14 @@ less often, and the full collection runs when pages are closed, where the
 garbage is, at a quiet moment of the event loop (``release_memory_soon``).
 """
 
+import collections
 import contextvars
 import ctypes
 import gc
 import logging
 import sys
 import time
+import types
 
 # under Bokeh's server logger, as app.serving.pool's lines
 log = logging.getLogger("bokeh.server.sph1d_memory")
@@ -177,8 +179,6 @@ def holders(obj, skip=()):
     loop's handles). Each link: its type and, for a function or a frame, its name. Built
     from one map of every tracked object's referents (~1-2 s with the pools full): logged
     only when a release finds a leaked page."""
-    import collections
-    import types
     objects = gc.get_objects()
     ignore = {id(objects), id(skip), *map(id, skip), id(sys._getframe())}
     back = collections.defaultdict(list)
@@ -209,7 +209,6 @@ def holders(obj, skip=()):
 
 
 def _describe(obj):
-    import types
     if isinstance(obj, types.FunctionType):
         return f"function {obj.__qualname__}"
     if isinstance(obj, types.FrameType):
