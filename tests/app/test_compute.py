@@ -95,23 +95,46 @@ def test_study_points_wait_behind_interactive_runs():
     assert study.status == "done" and study.chunks > chunks_before
 
 
-def test_a_study_and_ten_sessions_at_once(monkeypatch):
-    """Every session's run starts within one run's time of its request, the Study
-    still advances, and a run whose page has left is cancelled."""
-    gate = Gate(cores=2)
+class _LoggedGate(Gate):
+    """A gate that notes every turn it hands out: (time, ticket, its place in the queue)."""
+
+    def __init__(self, cores):
+        super().__init__(cores)
+        self.turns = []
+
+    def enter(self, ticket):
+        entered = super().enter(ticket)
+        if entered:
+            self.turns.append((time.perf_counter(), ticket, ticket.order))
+        return entered
+
+
+def test_a_study_and_ten_sessions_at_once():
+    """Ten sessions ask at once beside a running Study: every interactive run gets its
+    first turn before any Study point gets another, in the order they queued, and all
+    of them start before the first finishes (time slices, not one run after another);
+    the Study still advances, and a run whose page has left is cancelled.
+
+    Asserted as orders of events, not times: the runs are sized by their measured speed
+    (each at least ten slices alone) so that the orders mean something on any machine."""
     from solver.study import Axis, Study
+
+    from app.serving.compute import SLICE_S
+    gate = _LoggedGate(cores=2)
     base = solver.load_case("al-glass-al")
+    one = RunRecord(replace(base, alpha_rho=0.5))
+    one.run_id = 0
+    one.run(Gate())  # compiled, and timed under this machine's present load
+    single = one.finished_at - one.started_at
+    base = replace(base, n_per_length=int(base.n_per_length * max(1.0, 10 * SLICE_S / single)))
     study = Study(base, (Axis("alpha_rho", (0.1, 0.2, 0.3, 0.4)), Axis("gap", (0.0, 0.02))),
                   metrics=("peak_velocity",))
     job = StudyRecord(study, None, gate=gate)
     studier = Runner("sph1d-study", gate=gate)
     studier.submit(job)
-    time.sleep(0.2)
-    one = RunRecord(replace(base, alpha_rho=0.5))
-    one.run_id = 0
-    t0 = time.perf_counter()
-    one.run(Gate())
-    single = time.perf_counter() - t0  # one run's time alone
+    end = time.perf_counter() + 60
+    while not any(t.priority == STUDY for _, t, _ in gate.turns) and time.perf_counter() < end:
+        time.sleep(0.005)
     left = threading.Event()
     runners = [Runner(f"sph1d-s{k}", gate=gate, stop_also=(left.is_set if k == 9 else None)) for k in range(10)]
     recs = []
@@ -120,20 +143,33 @@ def test_a_study_and_ten_sessions_at_once(monkeypatch):
         recs.append(r.submit(RunRecord(replace(base, alpha_rho=0.31 + 0.01 * k))))
     time.sleep(0.05)
     left.set()  # the tenth page leaves
-    end = time.perf_counter() + 60
+    end = time.perf_counter() + 120
     while not all(rec.finished for rec in recs) and time.perf_counter() < end:
         time.sleep(0.01)
     for r in runners:
         r.close(timeout=10)
-    starts = [rec.started_at - asked for rec in recs[:9]]
-    print(f"one run alone {single:.3f} s; nine sessions' runs started after {max(starts):.3f} s at most; "
-          f"the study had {len(job.results)} of {job.total} points")
-    assert max(starts) < single
-    assert all(rec.status == "done" for rec in recs[:9])
+    assert all(rec.status == "done" for rec in recs[:9]), [rec.status for rec in recs]
     assert recs[9].status == "cancelled"
+    nine = recs[:9]
+    mine = {id(rec.ticket) for rec in nine}
+    firsts = {}
+    for at, ticket, order in gate.turns:
+        if id(ticket) in mine:
+            firsts.setdefault(id(ticket), (at, order))
+    last_start = max(at for at, _ in firsts.values())
+    study_turns = [at for at, t, _ in gate.turns if t.priority == STUDY and asked < at < last_start]
+    first_end = min(rec.finished_at for rec in nine)
+    print(f"runs of {base.n_per_length} per length: {single:.3f} s alone at 400; the nine's first turns "
+          f"{1000 * (last_start - asked):.0f} ms after the ask, the first to finish at "
+          f"{1000 * (first_end - asked):.0f} ms; {len(study_turns)} Study turns between")
+    assert study_turns == []  # interactive runs go before the Study's next point
+    # first come, first served: the first turns are taken in the order the tickets queued
+    by_time = [order for _, order in sorted(firsts.values())]
+    assert by_time == sorted(by_time)
+    assert last_start < first_end  # every run is under way before any of them is done
     # the Study yields to interactive runs, not to nothing: its next point completes once
     # they are done (within a point's time of a busy machine, not starved out of existence)
-    end = time.perf_counter() + 60
+    end = time.perf_counter() + 120
     while not job.results and not job.finished and time.perf_counter() < end:
         time.sleep(0.01)
     studier.close(timeout=60)

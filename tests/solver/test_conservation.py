@@ -1,9 +1,11 @@
 """Conservation and invariance: momentum to round-off, uniform motion, mirror symmetry."""
 
 import dataclasses
+import math
 import threading
 import time
 
+import numba
 import numpy as np
 import pytest
 
@@ -78,17 +80,55 @@ def test_symmetric_impact_is_mirror_symmetric():
     np.testing.assert_allclose(f.u, -f.u[::-1], atol=1e-10)
 
 
-def test_kernels_release_the_gil():
-    cfg = dataclasses.replace(solver.load_case("al-glass-al"), t_end=0.3, frame_dt=0.3)
-    solver.simulate(dataclasses.replace(cfg, t_end=0.001))  # compile first
-    worker = threading.Thread(target=solver.simulate, args=(cfg,))
-    gaps, last = [], time.perf_counter()
+def _longest_stall(work):
+    """Run ``work()`` in a thread; (its wall time, the longest the calling thread went
+    without running meanwhile), the calling thread waking every millisecond."""
+    done = []
+    worker = threading.Thread(target=lambda: done.append(_timed(work)))
+    gaps, last = [0.0], time.perf_counter()
     worker.start()
     while worker.is_alive():
         time.sleep(0.001)
         now = time.perf_counter()
         gaps.append(now - last)
         last = now
-    # one compiled chunk of 3000 steps takes ~0.1 s; holding the GIL would stall this loop that long
-    assert len(gaps) > 20
-    assert max(gaps) < 0.03
+    worker.join()
+    return done[0], max(gaps)
+
+
+def _timed(work):
+    t0 = time.perf_counter()
+    work()
+    return time.perf_counter() - t0
+
+
+@numba.njit(cache=False)  # nogil=False on purpose: the control that holds the GIL
+def _spin_holding_the_gil(n):
+    s = 0.0
+    for k in range(n):
+        s += math.sqrt(k + s % 7.0)
+    return s
+
+
+def test_kernels_release_the_gil():
+    """Another Python thread keeps running while one compiled chunk of steps runs.
+
+    The run is one chunk (frame_dt = t_end), sized by its measured speed to last at
+    about 0.5 s on this machine under its present load; a kernel holding the GIL would
+    stall the calling thread for the whole chunk. The control, a compiled loop that
+    holds the GIL, shows the measure sees a stall when there is one."""
+    base = dataclasses.replace(solver.load_case("al-glass-al"), t_end=0.75, frame_dt=0.75)
+    probe = dataclasses.replace(base, n_per_length=100)
+    solver.simulate(dataclasses.replace(probe, t_end=0.001))  # compile first
+    alone = _timed(lambda: solver.simulate(probe))
+    n = 100 * max(1, math.ceil(0.5 / alone))  # the cost per step grows as the particle count
+    cfg = dataclasses.replace(base, n_per_length=n)
+    took, stall = _longest_stall(lambda: solver.simulate(cfg, keep_frames=False))
+    print(f"n_per_length {n}: one chunk of {took:.2f} s; the other thread stalled {1000 * stall:.1f} ms at most")
+    assert took > 0.1  # the measure means something: the chunk lasts (sized for 0.5 s, noise allowed)
+    assert stall < 0.2 * took
+
+    _spin_holding_the_gil(10)  # compile first
+    spins = max(1, int(1e7 * 0.3 / _timed(lambda: _spin_holding_the_gil(10_000_000))))
+    held, held_stall = _longest_stall(lambda: _spin_holding_the_gil(spins))
+    assert held_stall > 0.8 * held  # the control: a kernel that keeps the GIL stalls it
