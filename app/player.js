@@ -303,7 +303,8 @@ export function render({ model, view }) {
 
   function begin(msg) {
     const m = msg.meta, before = runs.main
-    const run = {id: msg.run, meta: m, n: m.n, frames: 0, done: false, t: new Float64Array(m.frames),
+    const run = {id: msg.run, meta: m, n: m.n, frames: 0, done: false, ended: false, firsts: new Set(),
+                 t: new Float64Array(m.frames),
                  f: {}, g: {n: 0, cols: {}}, constant: m.materials ? constant(m) : {}, queue: Promise.resolve()}
     runs[msg.role] = run
     if (msg.role === "main") {
@@ -365,7 +366,30 @@ export function render({ model, view }) {
     })
   }
 
+  // What the page has of each run, counted as messages arrive: it asks for the rest when a
+  // run it shows is incomplete and nothing has come for ASK_MS (app.runs.RunControl.resume)
+  const ASK_MS = 1500
+  let heard = performance.now(), asked = 0, attached = false
+  function have() {
+    return Object.fromEntries(ROLES.map((r) => [r, runs[r] ? [runs[r].id, runs[r].firsts.size, runs[r].ended] : null]))
+  }
+  const asking = setInterval(() => {
+    if (!bar.isConnected) {  // not drawn yet, or removed for good (then this view stops asking)
+      if (attached) clearInterval(asking)
+      return
+    }
+    attached = true
+    const now = performance.now()
+    const waiting = ROLES.some((r) => runs[r] && !runs[r].ended)
+    if (waiting && now - heard > ASK_MS && now - asked > ASK_MS) {
+      asked = now
+      note("ask", runs.main ? runs.main.id : null)
+      model.send_msg({have: have()})
+    }
+  }, 250)
+
   function take(msg) {
+    heard = performance.now()
     note(msg.kind, msg.run)
     if (msg.kind === "file") {
       const a = document.createElement("a")
@@ -387,10 +411,17 @@ export function render({ model, view }) {
     if (msg.kind === "url") { address(msg.query); return }
     if (msg.kind === "readouts") { readouts(msg.html); return }
     let run = runs[msg.role]
-    if (msg.kind === "run") run = begin(msg)
+    if (msg.kind === "run" && !(run && run.id === msg.run && msg.resent)) run = begin(msg)
     if (!run || run.id !== msg.run) return  // a run this page no longer shows
-    for (const c of msg.chunks || []) chunk(msg.role, run, c)
-    if (msg.done) finish(msg.role, run, msg.done)
+    for (const c of msg.chunks || []) {
+      if (run.firsts.has(c.header.first)) continue  // sent again after an ask: already here
+      run.firsts.add(c.header.first)
+      chunk(msg.role, run, c)
+    }
+    if (msg.done && !run.ended) {
+      run.ended = true
+      finish(msg.role, run, msg.done)
+    }
   }
 
   model.on("msg:custom", take)

@@ -18,8 +18,11 @@ Messages to the page (``send``), once it has said hello:
 - ``chunk``: more frames; ``status``: a line for the status bar; ``clear``: a role
   no longer shown; ``file``: an export to download.
 From the page: ``hello`` (which runs it already has: a page built with its first
-run in ``initial`` gets only what is newer), the playhead when it rests (``time``,
-``playing``: the profiles export and the URL use it) and ``export`` requests.
+run in ``initial`` gets only what is newer), ``have`` (a run it shows is incomplete
+and nothing has come for 1.5 s: per role the run's id, how many of its chunks it
+has and whether it has the end; app.runs.RunControl.resume sends the rest), the
+playhead when it rests (``time``, ``playing``: the profiles export and the URL use
+it) and ``export`` requests.
 """
 
 import logging
@@ -67,9 +70,9 @@ button.play { min-width: 84px; background: var(--design-primary-color, #0072b5);
 dialog { border: 1px solid rgba(128, 128, 128, 0.6); border-radius: 6px; padding: 10px 18px; }
 """]
 
-    def __init__(self, on_hello=None, on_export=None, **params):
+    def __init__(self, on_hello=None, on_export=None, on_have=None, **params):
         super().__init__(**params)
-        self._on_hello, self._on_export = on_hello, on_export
+        self._on_hello, self._on_export, self._on_have = on_hello, on_export, on_have
         self.ready = False  # the page has rendered the bar and said hello
         self.sent = {"messages": 0, "bytes": 0}
 
@@ -91,6 +94,10 @@ dialog { border: 1px solid rgba(128, 128, 128, 0.6); border-radius: 6px; padding
             if self._on_hello is not None:
                 self._on_hello({k: v for k, v in have.items() if isinstance(v, int) and not isinstance(v, bool)})
             return
+        if "have" in data:
+            if self.ready and self._on_have is not None:
+                self._on_have(_have(data["have"]))
+            return
         t = data.get("time")
         if isinstance(t, (int, float)) and not isinstance(t, bool) and t == t and abs(t) < 1e6:
             self.param.update(time=float(t), playing=bool(data.get("playing", False)))
@@ -100,6 +107,22 @@ dialog { border: 1px solid rgba(128, 128, 128, 0.6); border-radius: 6px; padding
             if out is not None:
                 name, text = out
                 self.send({"kind": "file", "name": name, "text": text})
+
+
+def _count(v):
+    return isinstance(v, int) and not isinstance(v, bool) and v >= 0
+
+
+def _have(value):
+    """The page's ``have``, checked: role -> (run id, chunks it has, whether it has the end)."""
+    out = {}
+    for role, entry in (value.items() if isinstance(value, dict) else ()):
+        if isinstance(entry, list) and len(entry) == 3 and _count(entry[0]) and _count(entry[1]) \
+                and isinstance(entry[2], bool):
+            out[role] = (entry[0], entry[1], entry[2])
+        elif entry is None:
+            out[role] = None
+    return out
 
 
 def _plain(msg):

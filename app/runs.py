@@ -18,7 +18,9 @@ Delivery is event-driven, not a periodic tick: a record's worker calls
 loop (safely from the worker's thread: app.serving.loop); ``flush`` sends what
 the page lacks, a message per role. With no browser attached (tests, a page
 built ahead of its visitor) nothing is sent, and the page's hello (app.player)
-asks for what it has not got.
+asks for what it has not got. Delivery is also end to end: a page whose run is
+incomplete and has heard nothing for 1.5 s says what it has (``resume``), and
+gets the rest again.
 """
 
 import logging
@@ -39,13 +41,14 @@ RESCHEDULE_S = 1.0
 
 
 class _Role:
-    __slots__ = ("name", "runner", "key", "shown", "pending", "sent", "done_sent", "mine")
+    __slots__ = ("name", "runner", "key", "shown", "pending", "sent", "done_sent", "mine", "resend")
 
     def __init__(self, name, runner):
         self.name, self.runner = name, runner
         self.key = self.shown = None
         self.pending = []  # records asked for after the shown one, oldest first
         self.sent, self.done_sent = 0, False
+        self.resend = False  # the next message sends chunks the page asked for again
         self.mine = set()  # ids of the records this session computed itself
 
     @property
@@ -189,6 +192,8 @@ class RunControl:
             msg = {"kind": "run", "role": r.name, "run": nxt.run_id, "meta": self._meta(r.name, nxt)}
         elif r.shown is not None and (len(r.shown.chunks) > r.sent or (r.shown.finished and not r.done_sent)):
             msg = {"kind": "chunk", "role": r.name, "run": r.shown.run_id}
+            if r.resend:
+                msg["resent"], r.resend = True, False
         else:
             return
         rec = r.shown
@@ -222,6 +227,30 @@ class RunControl:
                 r.pending = [r.shown]  # sent again from its first chunk
                 r.shown = None
         self.flush()
+
+    def resume(self, have):
+        """The page says what it has of each role's run (``Player``'s ``have``: (id, chunks,
+        has the end), or None): whatever of the shown run it lacks is sent again. Delivery
+        is end to end: a flush or a message lost anywhere between a worker and the page
+        (a toolkit's race, the network) costs the page an ask, not the run."""
+        again = False
+        for name, r in self.roles.items():
+            if r.shown is None or name not in have:
+                continue
+            entry = have[name]
+            if entry is None or entry[0] != r.shown.run_id:
+                if not r.pending:  # it lacks the run: sent again from its first chunk
+                    r.pending, r.shown = [r.shown], None
+                    again = True
+                continue
+            _, chunks, ended = entry
+            if chunks < r.sent or (r.done_sent and not ended):
+                log.warning("the page lacked %d of the %d chunks of run %s%s: sent again", r.sent - chunks,
+                            r.sent, r.shown.run_id, " and its end" if r.done_sent and not ended else "")
+                r.sent, r.done_sent, r.resend = min(chunks, r.sent), False, True
+                again = True
+        if again:
+            self.flush()
 
     def wait(self, timeout=30.0):
         """Wait until every role's record has finished and been sent (tests, benchmarks)."""

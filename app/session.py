@@ -85,7 +85,8 @@ class Explorer(Links, Settings):
         cfg = self.safe_config() or solver.load_case(self.preset)
         ranges = figures.axis_ranges(cfg)
         self.live = Figures(cfg, ranges, self.show_reference, self.side_by_side, self.param.compare_cases.objects)
-        self.player = Player(on_hello=self._on_hello, on_export=self.export, time=float(self.time),
+        self.player = Player(on_hello=self._on_hello, on_export=self.export, on_have=lambda h: self.runs.resume(h),
+                             time=float(self.time),
                              targets=self.live.targets(), sizing_mode="stretch_width", margin=(0, 4))
         self.live.on_targets = lambda: setattr(self.player, "targets", self.live.targets())
         self.runs = RunControl(self.player, self._doc, self._meta, self._done, page_left=self._page_left)

@@ -68,7 +68,8 @@ def test_a_long_run_gives_its_core_to_a_waiting_one_at_its_next_slice():
     asked = time.perf_counter()
     short.run(gate)
     started = next(x[2] for x in log if x[1] == "short")
-    assert started - asked < 0.1  # a slice (20 ms) and a chunk, not the long run's second
+    # at the long run's next slice (20 ms), not at its end: the long run spins 1 s of wall time
+    assert started - asked < 0.5 * long.seconds
     assert short.status == "done" and not long.finished
     gate.cancel(long.ticket)
     t.join(5)

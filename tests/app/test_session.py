@@ -12,6 +12,8 @@ import pytest
 import solver
 from fakepage import Page
 
+from app.records import MIN_GAP_S
+
 
 def _close_to(page_frames, frames, what=("x", "rho", "p", "u")):
     """The page's frames equal the solver's to the wire's precision (app.wire: half a step)."""
@@ -32,8 +34,14 @@ def test_a_run_reaches_the_page_in_a_few_messages_and_is_the_solvers(shown):
     assert got["gauge_t"].size == ref.t.size == 2001
     np.testing.assert_allclose(got["gauge_u"], ref.gauges, atol=1.0 / 65535)
     runs = page.sent("run")
-    assert len(runs) == 1 and 1 <= len(page.sent()) <= 4  # a run begins, then one to three more
-    assert sum(len(m.get("chunks", [])) for m in page.sent()) <= 4
+    rec = e.runs.shown("main")
+    # the record cuts its frames into chunks at least MIN_GAP_S apart while it computes
+    # (app.records; three for the default run on a machine that computes faster than it
+    # plays, more on a busy one), and every chunk is sent once, in as many messages at most
+    computing = rec.finished_at - rec.first_frame_at
+    assert len(rec.chunks) <= max(4, 2 + computing / MIN_GAP_S) and len(rec.chunks) < len(ref.frames) / 4
+    assert len(runs) == 1 and 1 <= len(page.sent()) <= len(rec.chunks) + 1  # a run begins, then the rest
+    assert sum(len(m.get("chunks", [])) for m in page.sent()) == len(rec.chunks)
     done = page.runs["main"]["done"]
     assert re.match(r"run \d+ done: 440 particles, 2000 steps in \d+\.\d\d s$", done["text"])
     assert done["readouts"].startswith('<div class="sph1d-readouts">') and e.readouts == done["readouts"]
@@ -262,3 +270,36 @@ def test_the_x_t_diagram_rasterises_every_particle_at_every_frame(shown):
     # between the two shocks at t = 0.1 the material is at the plateau p* = 0.640 (exact)
     plateau = image[0.45:0.55, 0.09:0.11].dimension_values(2)
     assert np.nanmean(plateau) == pytest.approx(0.64039, rel=0.01)
+
+
+def test_a_page_that_lost_a_message_asks_and_gets_the_rest_once(shown):
+    """Delivery is end to end: a message lost on its way (here: the page drops the second)
+    is sent again when the page says what it has, and nothing it has is sent twice."""
+    e, page = shown(preset="test-case", alpha_rho=0.37)
+    taken, lost = page._take, []
+
+    def lossy(msg):
+        if msg.get("kind") == "chunk" and not lost:
+            lost.append(msg)
+            return
+        taken(msg)
+
+    e.player._send_msg = lossy
+    e.runs.wait()
+    run = page.runs["main"]
+    rec = e.runs.shown("main")
+    assert lost and len(run["chunks"]) < len(rec.chunks)  # it lacks what the lost message carried
+    have = {"main": [run["id"], len(run["chunks"]), run["done"] is not None], "twin": None, "ref": None}
+    e.player._handle_msg({"have": have})
+    assert len(run["chunks"]) == len(rec.chunks) and run["done"] is not None
+    _close_to(page.frames(), solver.simulate(e.config()).frames)
+    resent = page.messages[-1]
+    assert resent["kind"] == "chunk" and resent["resent"] is True
+    # asked again with everything there: nothing is sent
+    before = len(page.messages)
+    e.player._handle_msg({"have": {"main": [run["id"], len(run["chunks"]), True], "twin": None, "ref": None}})
+    assert len(page.messages) == before
+    # a crafted ask is ignored, not an error
+    e.player._handle_msg({"have": {"main": ["x", -1, "yes"]}})
+    e.player._handle_msg({"have": 7})
+    assert len(page.messages) == before

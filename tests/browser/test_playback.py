@@ -4,6 +4,7 @@ follow it and the last is its final value's; exports come at the playhead."""
 
 import dataclasses
 import re
+import time
 
 import pytest
 from pagejs import (assert_clean, at_end, control_input, count_server_frames, draws, open_page, player, profile,
@@ -38,10 +39,15 @@ def test_a_finished_run_plays_steps_and_scrubs_with_no_message_from_the_server(p
     wait_for(page, lambda: _time(page) == pytest.approx(0.1, abs=1e-9))
     assert not player(page)["playing"] and "time=0.1000" in page.url  # the playhead goes into the address
     page.locator(".sph1d-player .speeds button", has_text="slow").click()
+    clicked = time.perf_counter()
     page.get_by_role("button", name="play or pause (space)").click()
     wait_for(page, lambda: player(page)["playing"] and player(page)["speed"] == 0.05)
     page.wait_for_timeout(400)
-    assert 0.1 < _time(page) < 0.1 + 0.05 * 1.0  # slow: 0.05 time units per second
+    played = _time(page) - 0.1
+    elapsed = time.perf_counter() - clicked  # the playhead cannot have run longer than this
+    # slow: 0.05 time units per second of the page's clock (normal, 0.25, would be 5x that);
+    # one frame (0.0025) of slack for where the playhead stands between two frames
+    assert 0 < played <= 0.05 * elapsed + 0.0025, (played, elapsed)
     page.keyboard.press("Space")
     assert len(frames) == before  # all of it without a single websocket frame from the server
     assert_clean(page)

@@ -52,6 +52,9 @@ def test_ten_concurrent_sessions_each_see_only_their_own_runs(context, guarded, 
         wait_for(page, lambda: f"alpha_rho={alphas[k]}" in page.url, timeout=60)
         wait_for(page, lambda: "done" in status(page) and at_end(page, "t = 0.2000"), timeout=60)
     running.stop()
+    # a page that lost a message asks for the rest (app.runs.RunControl.resume): the log says so
+    resent = [line for line in served.log().splitlines() if "the page lacked" in line]
+    print(f"messages sent again after a page asked: {len(resent)} {resent[:3]}")
     for k, page in enumerate(pages):
         n = 100 + 20 * k
         cfg = dataclasses.replace(solver.load_case("test-case"), n_per_length=n, alpha_rho=alphas[k])

@@ -13,6 +13,9 @@ from dataclasses import dataclass, field
 
 import visitors
 
+#: as the page's player (app/player.js ASK_MS): an incomplete run and this long without a message
+ASK_S = 1.5
+
 
 def _plain(value):
     """Bokeh's serialised values (maps, bytes references) as plain Python."""
@@ -71,6 +74,7 @@ class Student:
     bytes: int = 0
     error: str | None = None
     done: dict = field(default_factory=dict)  # run id -> status
+    asks: int = 0  # how often it asked for the rest of a run (nothing heard for ASK_S)
 
     @property
     def latencies(self):
@@ -117,6 +121,9 @@ async def student(base_url, name, values, every, query="", timeout=60.0, wait_la
         return st
     _, _, next_message = v.channel
     runs_seen = {initial} if initial else set()
+    # what it has of its newest run (chunks by first frame, the end), and when it last
+    # heard: it asks for the rest as the page's player does (app/player.js, ASK_MS)
+    have = {"run": initial, "firsts": set(), "ended": bool(initial), "heard": time.perf_counter()}
 
     async def read():
         while True:
@@ -133,6 +140,12 @@ async def student(base_url, name, values, every, query="", timeout=60.0, wait_la
                     continue
                 data = values_.get("data", {})
                 kind, run = data.get("kind"), data.get("run")
+                have["heard"] = time.perf_counter()
+                if kind == "run" and run != have["run"] and not data.get("resent"):
+                    have.update(run=run, firsts=set(), ended=False)
+                if run == have["run"]:
+                    have["firsts"].update(c.get("header", {}).get("first") for c in data.get("chunks", []))
+                    have["ended"] = have["ended"] or isinstance(data.get("done"), dict)
                 if kind == "run" and run not in runs_seen:
                     runs_seen.add(run)
                     pending = [m for m in st.moves if m.run is None]
@@ -153,7 +166,17 @@ async def student(base_url, name, values, every, query="", timeout=60.0, wait_la
                         if m.run == run:
                             m.status, m.timing = st.done[run], data["done"].get("timing")
 
+    async def ask():
+        while True:
+            await asyncio.sleep(0.25)
+            if have["run"] is not None and not have["ended"] and time.perf_counter() - have["heard"] > ASK_S:
+                have["heard"] = time.perf_counter()
+                st.asks += 1
+                await _patch(v.channel[0], _event(player, {"have": {
+                    "main": [have["run"], len(have["firsts"]), False], "twin": None, "ref": None}}))
+
     reader = asyncio.ensure_future(read())
+    asker = asyncio.ensure_future(ask())
     try:
         await _patch(v.channel[0], _hello(player, initial))
         for k, value in enumerate(values):
@@ -167,6 +190,7 @@ async def student(base_url, name, values, every, query="", timeout=60.0, wait_la
         st.error = f"{type(exc).__name__}: {exc}"
     finally:
         reader.cancel()
+        asker.cancel()
     if reader.done() and not reader.cancelled() and reader.exception() is not None:
         st.error = st.error or f"{type(reader.exception()).__name__}: {reader.exception()}"
     return st
@@ -228,7 +252,9 @@ def summary(students):
     moves = sum(len(s.moves) for s in students)
     msgs = [s.messages / max(1, len(s.moves)) for s in students if s.moves]
     mb = [s.bytes / max(1, len(s.moves)) / 1e6 for s in students if s.moves]
-    line = (f"{len(students) - len(failed)} students served, {len(failed)} failed, {moves} moves, {lost} runs lost; "
+    asks = sum(s.asks for s in students)
+    line = (f"{len(students) - len(failed)} students served, {len(failed)} failed, {moves} moves, {lost} runs lost, "
+            f"{asks} asks for the rest of a run; "
             f"move -> first frames median {np.median(lat):.3f} s, p95 {np.percentile(lat, 95):.3f} s, "
             f"max {lat.max():.3f} s; per move {np.mean(msgs):.1f} messages, {np.mean(mb):.3f} MB") if lat.size \
         else f"{len(students)} students, none got a run; errors {failed[:3]}"
