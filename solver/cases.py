@@ -23,6 +23,11 @@ A body may name a library ``material`` instead of giving ``rho0`` and ``ca``;
 they then follow from the top-level ``impact_speed`` (km/s, default 10) and
 ``reference_density`` (kg/m3, default the projectile material's density), by
 paper eq. 6. Explicit ``rho0``/``ca`` win over the material's.
+
+Each body's equation of state (solver.eos): ``eos = "linear"`` (the default,
+the paper's law) or ``eos = "mie-gruneisen"``, which needs ``s`` and ``gamma0``
+(a library material with a Hugoniot brings them). ``c0`` (in units of the
+impact speed) may stand for ``ca``: c0 = Ca^-1/2.
 """
 
 import tomllib
@@ -30,6 +35,7 @@ from dataclasses import fields
 from pathlib import Path
 
 from .config import Config, Layer
+from .eos import KINDS as EOS_KINDS
 from .errors import ConfigError
 from .materials import material
 
@@ -79,7 +85,7 @@ DESCRIPTIONS = {
     "st-carbon-st": "steel | carbon epoxy | steel, gauges A-C to t = 0.75 (Figs. 6-8)",
 }
 
-_BODY_KEYS = {"rho0", "ca", "name", "material"}
+_BODY_KEYS = {"rho0", "ca", "c0", "name", "material", "eos", "s", "gamma0"}
 _SCALARS = {f.name for f in fields(Config)} - {"projectile", "layers", "projectile_velocity",
                                                "target_velocity", "name"}
 _TOP_KEYS = _SCALARS | {"name", "projectile", "target", "impact_speed", "reference_density"}
@@ -104,16 +110,35 @@ def _body(table, where, length_key, materials_ctx):
     if length_key not in table:
         raise ConfigError(f"missing key {length_key!r} in {where}")
     values = dict(table)
+    eos = values.get("eos", "linear")
+    if eos not in EOS_KINDS:
+        raise ConfigError(f"{where}.eos must be one of {', '.join(EOS_KINDS)}, got {eos!r}")
+    if "c0" in values:
+        if "ca" in values:
+            raise ConfigError(f"{where}: give 'ca' or 'c0' (c0 = ca^-1/2), not both")
+        c0 = values.pop("c0")
+        if isinstance(c0, bool) or not isinstance(c0, (int, float)) or not c0 > 0:
+            raise ConfigError(f"{where}.c0 must be a number > 0 (c0 / u_impact), got {c0!r}")
+        values["ca"] = float(c0) ** -2
     if "material" in values:
         mat = material(values["material"])
-        rho0, ca = mat.nondim(materials_ctx["impact_speed"], materials_ctx["reference_density"])
-        values.setdefault("rho0", rho0)
-        values.setdefault("ca", ca)
+        for key, value in mat.body(materials_ctx["impact_speed"], materials_ctx["reference_density"], eos).items():
+            values.setdefault(key, value)
         values.setdefault("name", mat.key)
     for key in ("rho0", "ca"):
         if key not in values:
             raise ConfigError(f"missing key {key!r} in {where} (or give a library 'material')")
-    return Layer(values["rho0"], values["ca"], values[length_key], values.get("name", ""))
+    if eos == "mie-gruneisen":
+        for key in ("s", "gamma0"):
+            if key not in values:
+                raise ConfigError(f"{where}: eos = 'mie-gruneisen' needs {key!r} (or a library 'material' "
+                                  "with a Hugoniot)")
+    else:
+        for key in ("s", "gamma0"):
+            if key in values:
+                raise ConfigError(f"{where}.{key} belongs to eos = 'mie-gruneisen' (this body's eos is {eos!r})")
+    return Layer(values["rho0"], values["ca"], values[length_key], values.get("name", ""), eos,
+                 values.get("s", 0.0), values.get("gamma0", 0.0))
 
 
 def config_from_dict(data, name="custom"):

@@ -9,6 +9,7 @@ naming the field. All quantities are non-dimensional (PHYSICS.md, "Scales").
 import math
 from dataclasses import dataclass, fields
 
+from .eos import KINDS as EOS_KINDS, Law
 from .errors import ConfigError
 from .kernels import KERNELS
 
@@ -38,28 +39,48 @@ def _number(name, value, lo=-math.inf, hi=math.inf, lo_open=False, hi_open=False
 @dataclass(frozen=True)
 class Layer:
     """One body of uniform material: reference density rho0 (in units of the
-    projectile's), Cauchy number Ca (eq. 6) and thickness (in units of L)."""
+    projectile's), Cauchy number Ca (eq. 6) and thickness (in units of L), and its
+    equation of state (solver.eos): ``eos = "linear"``, the paper's p = c^2 (rho -
+    rho0) with c = Ca^-1/2, or ``"mie-gruneisen"`` on the Hugoniot Us = c0 + s up with
+    c0 = Ca^-1/2 (in units of u_impact) and Gruneisen's gamma0."""
 
     rho0: float
     ca: float
     thickness: float
     name: str = ""
+    eos: str = "linear"
+    s: float = 0.0
+    gamma0: float = 0.0
 
     def check(self, where):
         """Return a validated copy; ``where`` names the layer in messages."""
         if not isinstance(self.name, str):
             raise ConfigError(f"{where}.name must be a string, got {self.name!r}")
+        if self.eos not in EOS_KINDS:
+            raise ConfigError(f"{where}.eos must be one of {', '.join(EOS_KINDS)}, got {self.eos!r}")
         return Layer(
             _number(f"{where}.rho0", self.rho0, 0.0, 1e3, lo_open=True),
             _number(f"{where}.ca", self.ca, 0.0, 1e4, lo_open=True),
             _number(f"{where}.thickness", self.thickness, 0.0, 100.0, lo_open=True),
             self.name,
+            self.eos,
+            _number(f"{where}.s", self.s, 0.0, 10.0),
+            _number(f"{where}.gamma0", self.gamma0, 0.0, 10.0),
         )
 
     @property
     def c(self):
-        """Sound speed c = Ca^-1/2 (eq. 8)."""
+        """Sound speed at rest c = Ca^-1/2 (eq. 8); c0 of a Mie-Gruneisen body."""
         return self.ca ** -0.5
+
+    @property
+    def c0(self):
+        return self.c
+
+    @property
+    def law(self):
+        """The body's EoS for the exact solutions and the readouts (solver.eos.Law)."""
+        return Law(self.eos, self.rho0, self.c, self.s, self.gamma0)
 
     @property
     def impedance(self):
@@ -218,12 +239,20 @@ class Config:
         """Plain nested dict in the TOML case-file layout (see cases.load_toml)."""
         out = {f.name: getattr(self, f.name) for f in fields(self)
                if f.name not in ("projectile", "layers", "projectile_velocity", "target_velocity")}
-        out["projectile"] = {"rho0": self.projectile.rho0, "ca": self.projectile.ca,
-                             "length": self.projectile.thickness, "velocity": self.projectile_velocity,
-                             "name": self.projectile.name}
+        out["projectile"] = _body_dict(self.projectile, "length", self.projectile_velocity)
         out["target"] = {"velocity": self.target_velocity,
-                         "layers": [{"rho0": l.rho0, "ca": l.ca, "thickness": l.thickness,
-                                     "name": l.name} for l in self.layers]}
+                         "layers": [_body_dict(l, "thickness") for l in self.layers]}
         return out
+
+
+def _body_dict(body, length_key, velocity=None):
+    """A body in the case-file layout: its EoS keys only where it is not the linear law."""
+    out = {"rho0": body.rho0, "ca": body.ca, length_key: body.thickness}
+    if velocity is not None:
+        out["velocity"] = velocity
+    out["name"] = body.name
+    if body.eos != "linear":
+        out.update(eos=body.eos, s=body.s, gamma0=body.gamma0)
+    return out
 
 

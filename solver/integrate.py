@@ -25,11 +25,14 @@ import math
 import numpy as np
 
 from ._jit import jit
-from .rates import WORK_ROWS, rates_into
+from .eos import state_into
+from .rates import WORK_ROWS, rates_into, signal_dt
 from .rates_riemann import WORK_ROWS as RIEMANN_ROWS, density_from, number_density_into, riemann_rates_into
 from .rates_scalar import scalar_rates_into
 
-OK, NOT_FINITE, DENSITY_NONPOSITIVE, H_NONPOSITIVE, ORDER_LOST = range(5)
+OK, NOT_FINITE, DENSITY_NONPOSITIVE, H_NONPOSITIVE, ORDER_LOST, COMPRESSED, STEP_COLLAPSED = range(7)
+#: a CFL step below this fraction of the frame's span: the run has collapsed
+MIN_STEP = 1e-9
 
 
 @jit
@@ -71,48 +74,77 @@ def drift_record_check(x, u_h, du, rho, h, dt, s, gauge_idx, gauge_u):
     return broken
 
 
+@jit
+def next_step(omega, dt, h, c, u, span, elapsed):
+    """(dt of this step, the last of the chunk?): the fixed ``dt`` (omega = 0), or the
+    CFL step ``signal_dt`` taken now, shortened so that the chunk ends on ``span``
+    (the frame's time) without a sliver of a last step."""
+    if omega == 0.0:
+        return dt, False
+    d = signal_dt(h, c, u, omega)
+    left = span - elapsed
+    if d >= left * (1.0 - 1e-12):
+        return left, True
+    if d > 0.5 * left:
+        return 0.5 * left, False
+    return d, False
+
+
 def _make_advance(rates):
     """The leapfrog loop around one pair loop (``rates``: ``rates_into`` or
     the scalar reference's ``scalar_rates_into``)."""
 
     @jit
-    def advance(x, rho_h, u_h, h_h, drho, du, dh, rho, u, h, m, rho0, c,
-                n_steps, dt, dt_prev, first, kind, cutoff, all_pairs,
-                alpha_rho, alpha_u, beta_u, variable_h, gauge_idx, gauge_u):
-        """Advance ``n_steps`` leapfrog steps of size ``dt`` in place.
+    def advance(x, rho_h, u_h, h_h, e_h, drho, du, dh, de, rho, u, h, e, p, c, m, law, rho0, c0, s0, g0,
+                n_steps, dt, dt_prev, first, omega, span, kind, cutoff, all_pairs,
+                alpha_rho, alpha_u, beta_u, variable_h, gauge_idx, gauge_u, step_t):
+        """Advance at most ``n_steps`` leapfrog steps in place: of size ``dt``
+        (``omega`` = 0), or CFL steps (``next_step``) until ``span`` is covered.
 
-        ``rho, u, h`` are scratch arrays for the full-step values. ``gauge_u``
-        (n_steps, n_gauges) receives the gauge velocities after each step.
-        Returns (status, steps_done, particle, pairs_evaluated).
+        ``rho, u, h, e`` are scratch arrays for the full-step values, ``p, c``
+        for their pressure and sound speed (solver.eos). ``gauge_u``
+        (n_steps, n_gauges) receives the gauge velocities after each step and
+        ``step_t`` the time since the chunk's start. Returns (status,
+        steps_done, particle, pairs_evaluated, the last dt).
         """
         n = x.shape[0]
         work = np.empty((WORK_ROWS, n))
         pairs = 0
+        elapsed = 0.0
         for s in range(n_steps):
-            if first and s == 0:
+            start = first and s == 0
+            half = 0.0 if start else 0.5 * dt_prev
+            for i in range(n):
+                rho[i] = rho_h[i] + half * drho[i]
+                u[i] = u_h[i] + half * du[i]
+                h[i] = h_h[i] + half * dh[i]
+                e[i] = e_h[i] + half * de[i]
+            if start:  # the full-step values are the initial ones (18a-b)
                 for i in range(n):
-                    rho[i] = rho_h[i]
-                    u[i] = u_h[i]
-                    h[i] = h_h[i]
-                kick = 0.5 * dt
-            else:
-                half = 0.5 * dt_prev
-                for i in range(n):
-                    rho[i] = rho_h[i] + half * drho[i]
-                    u[i] = u_h[i] + half * du[i]
-                    h[i] = h_h[i] + half * dh[i]
-                kick = 0.5 * (dt_prev + dt)
-            pairs += rates(work, x, rho, u, h, m, rho0, c, kind, cutoff, all_pairs,
-                           alpha_rho, alpha_u, beta_u, variable_h, drho, du, dh)
+                    rho[i], u[i], h[i], e[i] = rho_h[i], u_h[i], h_h[i], e_h[i]
+            bad = state_into(law, rho, e, rho0, c0, s0, g0, p, c)
+            if bad >= 0:
+                return COMPRESSED, s, bad, pairs, dt_prev
+            pairs += rates(work, x, rho, u, h, p, c, m, kind, cutoff, all_pairs,
+                           alpha_rho, alpha_u, beta_u, variable_h, drho, du, dh, de)
+            step, last = next_step(omega, dt, h, c, u, span, elapsed)
+            if step < MIN_STEP * span:
+                return STEP_COLLAPSED, s, -1, pairs, dt_prev
+            kick = 0.5 * step if start else 0.5 * (dt_prev + step)
             for i in range(n):
                 rho_h[i] += kick * drho[i]
                 u_h[i] += kick * du[i]
                 h_h[i] += kick * dh[i]
-            dt_prev = dt
-            if drift_record_check(x, u_h, du, rho_h, h_h, dt, s, gauge_idx, gauge_u):
+                e_h[i] += kick * de[i]
+            dt_prev = step
+            elapsed += step
+            step_t[s] = elapsed
+            if drift_record_check(x, u_h, du, rho_h, h_h, step, s, gauge_idx, gauge_u):
                 status, particle = check_state(x, rho_h, u_h, h_h)
-                return status, s + 1, particle, pairs
-        return OK, n_steps, -1, pairs
+                return status, s + 1, particle, pairs, dt_prev
+            if last:
+                return OK, s + 1, -1, pairs, dt_prev
+        return OK, n_steps, -1, pairs, dt_prev
 
     return advance
 
@@ -123,47 +155,61 @@ advance_scalar = _make_advance(scalar_rates_into)
 
 
 @jit
-def advance_riemann(x, rho, u_h, h, du, u, m, m_rho, f, body, group, rho0, c, n_steps, dt, dt_prev, first,
-                    kind, solver, cutoff, all_pairs, variable_h, eta, gauge_idx, gauge_u):
+def advance_riemann(x, rho, u_h, h, e_h, du, de, u, e, p, c, m, m_rho, f, body, group, law, rho0, c0, s0, g0,
+                    n_steps, dt, dt_prev, first, omega, span, kind, solver, cutoff, all_pairs, variable_h, eta,
+                    gauge_idx, gauge_u, step_t):
     """The Riemann SPH's leapfrog (method = "riemann", rates_riemann.py): the same
-    kick-drift-kick as ``advance`` for u and x (18c-e), with rho not integrated but
+    kick-drift-kick as ``advance`` for u, e and x (18c-e), with rho not integrated but
     summed at x^k (R1) and h following it. ``rho`` and ``h`` hold the density and
     smoothing length at the current x (the density is summed again at the chunk's
-    last x, for its frame); ``u`` is scratch for u^k. Returns like ``advance``."""
+    last x, for its frame); ``u`` and ``e`` are scratch for u^k and e^k, ``p`` and
+    ``c`` receive their pressure and sound speed. Steps and returns like ``advance``."""
     n = x.shape[0]
     work = np.empty((RIEMANN_ROWS, n))
-    for i in range(n):  # riemann_rates_into's 1/c^2 and -1/m
-        work[7, i] = 1.0 / (c[i] * c[i])
+    for i in range(n):  # riemann_rates_into's -1/m
         work[13, i] = -1.0 / m[i]
     pairs = 0
+    elapsed = 0.0
     for s in range(n_steps):
-        if first and s == 0:
+        start = first and s == 0
+        half = 0.0 if start else 0.5 * dt_prev
+        for i in range(n):
+            u[i] = u_h[i] + half * du[i]
+            e[i] = e_h[i] + half * de[i]
+        if start:
             for i in range(n):
-                u[i] = u_h[i]
-            kick = 0.5 * dt
-        else:
-            half = 0.5 * dt_prev
-            for i in range(n):
-                u[i] = u_h[i] + half * du[i]
-            kick = 0.5 * (dt_prev + dt)
-        pairs += riemann_rates_into(work, x, u, h, m, m_rho, f, body, group, rho0, c, kind, solver, cutoff,
-                                    all_pairs, variable_h, eta, rho, du)
+                u[i], e[i] = u_h[i], e_h[i]
+        done, bad = riemann_rates_into(work, x, u, h, e, m, m_rho, f, body, group, law, rho0, c0, s0, g0,
+                                       kind, solver, cutoff, all_pairs, variable_h, eta, rho, p, c, du, de)
+        pairs += done
+        if bad >= 0:
+            return COMPRESSED, s, bad, pairs, dt_prev
+        step, last = next_step(omega, dt, h, c, u, span, elapsed)
+        if step < MIN_STEP * span:
+            return STEP_COLLAPSED, s, -1, pairs, dt_prev
+        kick = 0.5 * step if start else 0.5 * (dt_prev + step)
         for i in range(n):
             u_h[i] += kick * du[i]
-        dt_prev = dt
-        if drift_record_check(x, u_h, du, rho, h, dt, s, gauge_idx, gauge_u):
+            e_h[i] += kick * de[i]
+        dt_prev = step
+        elapsed += step
+        step_t[s] = elapsed
+        if drift_record_check(x, u_h, du, rho, h, step, s, gauge_idx, gauge_u):
             status, particle = check_state(x, rho, u_h, h)
-            return status, s + 1, particle, pairs
+            return status, s + 1, particle, pairs, dt_prev
+        if last:
+            break
     number_density_into(work, x, h, body, group, kind, cutoff, all_pairs, work[0], work[1])
     density_from(work[0], work[1], m_rho, f, rho)
-    return OK, n_steps, -1, pairs
+    return OK, s + 1, -1, pairs, dt_prev
 
 
 @jit
-def full_step(rho_h, u_h, h_h, drho, du, dh, dt_prev, rho, u, h):
+def full_step(rho_h, u_h, h_h, e_h, drho, du, dh, de, dt_prev, rho, u, h, e):
     """Full-step values at the current x: v^k = v^{k-1/2} + dt_{k-1}/2 rates^{k-1}."""
     half = 0.5 * dt_prev
     for i in range(rho_h.shape[0]):
         rho[i] = rho_h[i] + half * drho[i]
         u[i] = u_h[i] + half * du[i]
         h[i] = h_h[i] + half * dh[i]
+        e[i] = e_h[i] + half * de[i]

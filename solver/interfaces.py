@@ -40,7 +40,7 @@ def _edge_push(kind, limit, vol2, h, step, shape):
 
 @jit
 def bonded_edges(kind, solver, limit, k_max, lo, hi, dws, x, u, p, rho, rho0, c, ic2, vol2, sp, su, h, group,
-                 variable_h, eta, cross, shape, du):
+                 variable_h, eta, cross, shape, du, de):
     """R4 at each bonded interface, where the density group changes between particles
     b - 1 and b (the sums of ``du`` before the division by m). The pairs across it
     keep their forces (R3), and each side gets the zero-sum correction
@@ -77,7 +77,7 @@ def bonded_edges(kind, solver, limit, k_max, lo, hi, dws, x, u, p, rho, rho0, c,
             at += hi[k] - lo[k]
         if total == 0.0:
             continue  # apart: no pair across
-        p_c = pair_pressure(solver, b - 1, b, x, u, p, rho, rho0, c, ic2, sp, su)
+        p_c, u_c = pair_pressure(solver, b - 1, b, x, u, p, rho, rho0, c, ic2, sp, su)
         for side, first, step in ((left, b - 1, -1), (right, b, 1)):
             if not variable_h:
                 reach = _edge_push(kind, limit, vol2[first], h[first], step, shape)
@@ -92,4 +92,9 @@ def bonded_edges(kind, solver, limit, k_max, lo, hi, dws, x, u, p, rho, rho0, c,
             sign = 1.0 if step < 0 else -1.0
             for d in range(count):
                 s_i = shape[d] if d < reach else 0.0
-                du[first + step * d] += sign * p_c * (total * s_i / s_sum - cross[first + step * d])
+                i = first + step * d
+                corr = sign * p_c * (total * s_i / s_sum - cross[i])
+                du[i] += corr
+                # its work, relative to the interface's u*, heats the particle: the side's
+                # corrections sum to zero, so kinetic plus internal energy is kept (R5)
+                de[i] += corr * (u[i] - u_c)

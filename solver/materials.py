@@ -3,11 +3,27 @@
 For an impact speed u (m/s) and the projectile's density rho_ref (kg/m3):
 rho0* = rho / rho_ref and Ca = rho u^2 / K (paper eq. 6); c* = Ca^-1/2,
 impedance Z* = rho0* c* (PHYSICS.md, "Scales").
+
+A material with a measured shock Hugoniot (``hugoniot``: Us = c0 + s up, with
+Gruneisen's gamma0; solver.eos) can run with the Mie-Gruneisen law; its K is
+then rho0 c0^2, so that its linear law is the same material's at small strains.
+The glass- and carbon-fibre epoxies of the paper have no open Us-up fit: they
+keep the paper's linear law.
 """
 
 from dataclasses import dataclass
 
 from .errors import ConfigError
+
+
+@dataclass(frozen=True)
+class Hugoniot:
+    """A linear Us-up fit: c0 (km/s), s, Gruneisen's gamma0, and where it is from."""
+
+    c0: float
+    s: float
+    gamma0: float
+    source: str
 
 
 @dataclass(frozen=True)
@@ -17,6 +33,7 @@ class Material:
     density: float  # kg/m3
     bulk_modulus: float  # GPa
     source: str
+    hugoniot: Hugoniot = None
 
     def cauchy(self, impact_speed_kms):
         """Ca = rho u^2 / K (eq. 6) at the given impact speed in km/s."""
@@ -32,6 +49,18 @@ class Material:
             raise ConfigError(f"reference density must be > 0 kg/m3, got {reference_density}")
         return self.density / reference_density, self.cauchy(impact_speed_kms)
 
+    def body(self, impact_speed_kms, reference_density, eos=None):
+        """The body keys (rho0, ca, eos, s, gamma0) of this material: ``eos``
+        "mie-gruneisen" (the default where a Hugoniot is known) or "linear"."""
+        rho0, ca = self.nondim(impact_speed_kms, reference_density)
+        eos = eos or ("mie-gruneisen" if self.hugoniot else "linear")
+        if eos == "mie-gruneisen":
+            if self.hugoniot is None:
+                raise ConfigError(f"material {self.key!r} has no measured Hugoniot (no open Us-up fit "
+                                  "was found): use eos = 'linear'")
+            return {"rho0": rho0, "ca": ca, "eos": eos, "s": self.hugoniot.s, "gamma0": self.hugoniot.gamma0}
+        return {"rho0": rho0, "ca": ca, "eos": "linear"}
+
 
 def _paper(key, label, density, ca):
     # The paper (Table 3) gives density and Ca at 10 km/s; K follows from eq. 6.
@@ -39,28 +68,37 @@ def _paper(key, label, density, ca):
                     f"paper Table 3: {density:,} kg/m3, Ca = {ca} at 10 km/s")
 
 
+_STEINBERG = "Steinberg, UCRL-MA-106439 (1996)"
+
+
+def _shocked(key, label, density, c0, s, gamma0, source):
+    """A material known by its Hugoniot: K = rho0 c0^2 (GPa), the law's own small-strain stiffness."""
+    return Material(key, label, density, density * (c0 * 1e3) ** 2 / 1e9,
+                    f"{source}: rho0 {density:,} kg/m3, Us = {c0} km/s + {s} up, Gamma0 = {gamma0}",
+                    Hugoniot(c0, s, gamma0, source))
+
+
 MATERIALS = {
     m.key: m
     for m in (
-        # Aluminium: the paper quotes K = 73 GPa directly (Ca = 3.70).
+        # Aluminium: the paper quotes K = 73 GPa directly (Ca = 3.70); the paper's alloy
+        # keeps its linear law (its real counterpart is al2024).
         Material("aluminium", "Aluminium 2045-T4", 2700.0, 73.0,
                  "paper, Mathematical model: 2,700 kg/m3, K = 73 GPa"),
         _paper("glass_epoxy", "Glass-filled epoxy (35%)", 1900.0, 7.6),
         _paper("carbon_epoxy", "Carbon epoxy (61%)", 1900.0, 1.1),
         _paper("steel", "Steel AISI 1045", 8000.0, 3.9),
-        # Common shield materials; isothermal bulk moduli at room temperature:
-        # Ti-6Al-4V: ASM Aerospace Specification Metals datasheet, 4,430 kg/m3;
-        # K = E/(3(1-2nu)) with E = 113.8 GPa, nu = 0.342 -> 120 GPa.
-        Material("titanium", "Titanium Ti-6Al-4V", 4430.0, 120.0,
-                 "ASM datasheet: E = 113.8 GPa, nu = 0.342"),
-        # Copper (pure, annealed): Kaye & Laby, Tables of Physical and Chemical
-        # Constants, 2.2.2: 8,960 kg/m3, K = 137 GPa.
-        Material("copper", "Copper", 8960.0, 137.0, "Kaye & Laby 2.2.2"),
-        # PMMA: Kaye & Laby 2.2.2 (polymers): 1,190 kg/m3, K = 5.1 GPa
-        # (E = 3.0 GPa, nu = 0.40).
-        Material("pmma", "PMMA (acrylic)", 1190.0, 5.1, "Kaye & Laby 2.2.2"),
-        # Tungsten: Kaye & Laby 2.2.2: 19,300 kg/m3, K = 311 GPa.
-        Material("tungsten", "Tungsten", 19300.0, 311.0, "Kaye & Laby 2.2.2"),
+        # Hugoniots (Us = c0 + s up) from Steinberg's tables (as Uintah's SCG files carry
+        # them), Kinslow's and Marsh's compilations
+        _shocked("al2024", "Aluminium 2024-T4", 2785.0, 5.328, 1.338, 2.00, _STEINBERG),
+        _shocked("copper", "Copper OFHC", 8930.0, 3.940, 1.489, 2.02, _STEINBERG),
+        _shocked("titanium", "Titanium Ti-6Al-4V", 4419.0, 5.130, 1.028, 1.23, _STEINBERG),
+        _shocked("tungsten", "Tungsten", 19300.0, 4.03, 1.237, 1.67, _STEINBERG),
+        _shocked("ss304", "Stainless steel 304", 7870.0, 4.58, 1.49, 2.2, "Duffy & Ahrens (Meyers, Table 4.1)"),
+        # PMMA: Steinberg's Lucite fit is quadratic in up (s2 = -1.124), which a linear
+        # Us-up law cannot carry; the linear fit of Kinslow (1970) is used
+        _shocked("pmma", "PMMA (acrylic)", 1185.0, 2.572, 1.536, 0.97, "Kinslow, High-Velocity Impact Phenomena (1970)"),
+        _shocked("epoxy", "Epoxy (Epon 828)", 1198.0, 2.678, 1.52, 1.13, "Kinslow, High-Velocity Impact Phenomena (1970)"),
     )
 }
 

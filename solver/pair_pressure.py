@@ -24,8 +24,10 @@ def minmod(a, b):
 
 
 def _make_pair_pressure(solver):
-    """p*_ij of one pair Riemann solver from the states reconstructed to the pair's
-    midpoint (R2)."""
+    """(p*_ij, u*_ij) of one pair Riemann solver from the states reconstructed to the
+    pair's midpoint (R2). u* is the acoustic one of the reconstructed states (R5:
+    it splits the pair's work between the two particles; exact for a contact and
+    for acoustic waves, and the split does not change the total)."""
 
     @inline_jit
     def from_states(half, p_i, p_j, u_i, u_j, sp_i, sp_j, su_i, su_j, rho_i, rho_j, c_i, c_j,
@@ -33,13 +35,16 @@ def _make_pair_pressure(solver):
         dp, dv = 0.5 * (p_j - p_i), 0.5 * (u_j - u_i)
         p_l, p_r = p_i + minmod(sp_i * half, dp), p_j - minmod(sp_j * half, dp)
         u_l, u_r = u_i + minmod(su_i * half, dv), u_j - minmod(su_j * half, dv)
+        z_l, z_r = rho_i * c_i, rho_j * c_j
+        p_a, u_star = acoustic_star(p_l, u_l, z_l, p_r, u_r, z_r)
         if solver == ACOUSTIC:
-            return acoustic_star(p_l, u_l, rho_i * c_i, p_r, u_r, rho_j * c_j)[0]
-        # the reconstructed states as densities of each side's EoS
+            return p_a, u_star
+        # the reconstructed states as densities of each side's EoS, linearised at the
+        # particle's own state: rho(p) = r0 + p / c^2 (r0 = rho0 for the linear law)
         rho_l, rho_r = r0_i + p_l * ic2_i, r0_j + p_r * ic2_j
         if solver == TWO_SHOCK:
-            return two_shock_pressure(p_l, u_l, rho_l, r0_i, c_i, ic2_i, p_r, u_r, rho_r, r0_j, c_j, ic2_j)
-        return exact_star(rho_l, u_l, r0_i, c_i, rho_r, u_r, r0_j, c_j)[0]
+            return two_shock_pressure(p_l, u_l, rho_l, r0_i, c_i, ic2_i, p_r, u_r, rho_r, r0_j, c_j, ic2_j), u_star
+        return exact_star(rho_l, u_l, r0_i, c_i, rho_r, u_r, r0_j, c_j)[0], u_star
 
     return from_states
 
@@ -49,7 +54,7 @@ p_two_shock, p_acoustic, p_exact = (_make_pair_pressure(s) for s in (TWO_SHOCK, 
 
 @jit
 def pair_pressure(solver, i, j, x, u, p, rho, rho0, c, ic2, sp, su):
-    """p*_ij of the force sweep for the pair of particles (i, j), i < j (R4's pass)."""
+    """(p*_ij, u*_ij) of the force sweep for the pair of particles (i, j), i < j."""
     half = 0.5 * (x[j] - x[i])
     if solver == TWO_SHOCK:
         return p_two_shock(half, p[i], p[j], u[i], u[j], sp[i], sp[j], su[i], su[j], rho[i], rho[j],

@@ -103,10 +103,10 @@ def _make_sweep(pair_kernel):
 
     @jit
     def sweep(k, lo, hi, x, rho, u, h, p, vol, c, limit, alpha_rho, alpha_u, beta_u,
-              drho, du, tr, tu):
+              drho, du, de, tr, tu, te):
         """Add the pairs (i, i + k), lo <= i < hi, with |x_ij| < limit h_ij: i's
-        terms into drho, du, j's into tr, tu, then tr, tu into drho, du at
-        i + k. Returns the number of pairs."""
+        terms into drho, du, de, j's into tr, tu, te, then those into drho, du,
+        de at i + k. Returns the number of pairs."""
         # views of the i and j = i + k sides: every index is the loop counter,
         # which Numba knows is >= 0, so no wraparound select breaks the
         # contiguous loads into gathers. More arrays (per-particle halves, say)
@@ -115,6 +115,7 @@ def _make_sweep(pair_kernel):
         x_i, x_j, h_i, h_j, u_i, u_j = x[a], x[b], h[a], h[b], u[a], u[b]
         rho_i, rho_j, p_i, p_j, vol_i, vol_j = rho[a], rho[b], p[a], p[b], vol[a], vol[b]
         c_i, c_j, drho_i, du_i, drho_j, du_j = c[a], c[b], drho[a], du[a], drho[b], du[b]
+        de_i, de_j = de[a], de[b]
         pairs = 0
         m = hi - lo
         for i in range(m):
@@ -138,9 +139,14 @@ def _make_sweep(pair_kernel):
             du_i[i] += vol_j[i] * f_ij
             tr[i] = vol_i[i] * (rho_j[i] * cont - diff)
             tu[i] = vol_i[i] * f_ij
+            # the pair's work f_ij u_ij heats both particles, half each (energy_ij)
+            work_ij = f_ij * u_ij
+            de_i[i] += vol_j[i] * work_ij
+            te[i] = vol_i[i] * work_ij
         for i in range(m):
             drho_j[i] += tr[i]
             du_j[i] -= tu[i]
+            de_j[i] += te[i]
         return pairs
 
     return sweep
@@ -251,9 +257,9 @@ def _ranges_walk(n, low, b, lo, hi):
 
 @jit
 def _sweep(kind, k, lo, hi, x, rho, u, h, p, vol, c, limit, alpha_rho, alpha_u, beta_u,
-           drho, du, tr, tu):
+           drho, du, de, tr, tu, te):
     args = (k, lo, hi, x, rho, u, h, p, vol, c, limit, alpha_rho, alpha_u, beta_u,
-            drho, du, tr, tu)
+            drho, du, de, tr, tu, te)
     if kind == GAUSSIAN:
         return _gaussian(*args)
     if kind == CUBIC:
@@ -266,42 +272,61 @@ def _sweep(kind, k, lo, hi, x, rho, u, h, p, vol, c, limit, alpha_rho, alpha_u, 
 
 
 @jit
-def rates_into(work, x, rho, u, h, m, rho0, c, kind, cutoff, all_pairs,
-               alpha_rho, alpha_u, beta_u, variable_h, drho, du, dh):
-    """``compute_rates`` with its scratch space passed in: ``work`` is a
-    (WORK_ROWS, N) array, so that the integrator allocates it once per chunk."""
+def rates_into(work, x, rho, u, h, p, c, m, kind, cutoff, all_pairs,
+               alpha_rho, alpha_u, beta_u, variable_h, drho, du, dh, de):
+    """Drho/Dt (eq. 12 + 22), Du/Dt (eq. 13), dh/dt (eq. 20a) and De/Dt
+    (``energy_ij``) into drho, du, dh, de at the state (x, rho, u, h) with the
+    pressure ``p`` and sound speed ``c`` of each particle (solver.eos). ``work``
+    is a (WORK_ROWS, N) scratch array, so that the integrator allocates it once
+    per chunk. Returns the number of pairs evaluated.
+
+    Neighbours: with ``all_pairs`` every pair is summed, as in the paper
+    (K = N - 1, no mask). Otherwise the pair sum keeps |x_ij| < cutoff h_ij,
+    the same pairs as the scalar loop: O(N K) per step."""
     n = x.shape[0]
-    p, vol, inv_rho, tr, tu = work[0], work[1], work[2], work[3], work[4]
+    vol, inv_rho, tr, tu, te = work[0], work[1], work[2], work[3], work[4]
     for i in range(n):
         drho[i] = 0.0
         du[i] = 0.0
-        p[i] = pressure(rho[i], rho0[i], c[i])
+        de[i] = 0.0
         inv_rho[i] = 1.0 / rho[i]
         vol[i] = m[i] * inv_rho[i]
     k_max, limit, lo, hi = pair_ranges(work[5], work[6], x, h, cutoff, all_pairs, tr, tu)
     pairs = 0
     for k in range(1, k_max + 1):
         pairs += _sweep(kind, k, lo[k], hi[k], x, rho, u, h, p, vol, c, limit,
-                        alpha_rho, alpha_u, beta_u, drho, du, tr, tu)
+                        alpha_rho, alpha_u, beta_u, drho, du, de, tr, tu, te)
     for i in range(n):
         du[i] = -du[i] * inv_rho[i]
+        de[i] = 0.5 * de[i] * inv_rho[i]
         dh[i] = -h[i] * inv_rho[i] * drho[i] if variable_h else 0.0
     return pairs
 
 
 @jit
+def energy_ij(f_ij, u_ij):
+    """The energy equation that goes with eq. 13 (documentation of the sweep's lines):
+    the pair force's work f_ij u_ij, with f_ij = (p_i + p_j + Pi_ij) dw_ij, heats i and
+    j half each: De_i/Dt = 1/(2 rho_i) sum_j (m_j/rho_j) f_ij u_ij. The kinetic energy
+    the pair loses, sum_i m_i u_i Du_i/Dt, is exactly what it heats, so kinetic plus
+    internal energy is conserved by the rates (by the leapfrog to O(dt^2)); the
+    viscosity's share is the shocks' heat. The new term of eq. 22 moves density, not
+    energy: it changes no force's work."""
+    return f_ij * u_ij
+
+
+@jit
 def compute_rates(x, rho, u, h, m, rho0, c, kind, cutoff, all_pairs,
                   alpha_rho, alpha_u, beta_u, variable_h, drho, du, dh):
-    """Fill drho, du, dh with Drho/Dt (eq. 12 + 22), Du/Dt (eq. 13) and
-    dh/dt (eq. 20a) at the state (x, rho, u, h). Returns the number of pairs
-    evaluated.
-
-    Neighbours: with ``all_pairs`` every pair is summed, as in the paper
-    (K = N - 1, no mask). Otherwise the pair sum keeps |x_ij| < cutoff h_ij,
-    the same pairs as the scalar loop: O(N K) per step.
-    """
-    return rates_into(np.empty((WORK_ROWS, x.shape[0])), x, rho, u, h, m, rho0, c, kind, cutoff,
-                      all_pairs, alpha_rho, alpha_u, beta_u, variable_h, drho, du, dh)
+    """``rates_into`` for the paper's linear law p = c^2 (rho - rho0) (eq. 14), with
+    its own scratch space and no energy rate: Drho/Dt, Du/Dt and dh/dt into drho,
+    du, dh. Returns the number of pairs evaluated."""
+    n = x.shape[0]
+    p = np.empty(n)
+    for i in range(n):
+        p[i] = pressure(rho[i], rho0[i], c[i])
+    return rates_into(np.empty((WORK_ROWS, n)), x, rho, u, h, p, c, m, kind, cutoff, all_pairs,
+                      alpha_rho, alpha_u, beta_u, variable_h, drho, du, dh, np.empty(n))
 
 
 @jit
@@ -312,4 +337,25 @@ def cfl_dt(h, c, omega):
         d = h[i] / (c[i] + 1.0)
         if d < best:
             best = d
+    return omega * best
+
+
+@jit
+def signal_dt(h, c, u, omega):
+    """The step of ``time_step = "cfl"``, taken every step: eq. 19 with each particle's
+    own signal speed, dt = omega min_i h_i / (c_i + max(1, w_i)), where c_i is its
+    present sound speed (a Mie-Grueneisen body's grows with compression) and w_i the
+    largest velocity jump to its neighbours i - 1 and i + 1 (the closing speed of a
+    pair; the particles are sorted in x). With c constant and no jump above the impact
+    speed (u* = 1) it is eq. 19."""
+    n = h.shape[0]
+    best = math.inf
+    for i in range(n):
+        w = 1.0
+        if i > 0:
+            w = max(w, abs(u[i] - u[i - 1]))
+        if i + 1 < n:
+            w = max(w, abs(u[i + 1] - u[i]))
+        d = h[i] / (c[i] + w)
+        best = min(best, d)
     return omega * best

@@ -78,13 +78,14 @@ from ._jit import jit
 from .kernels import CUBIC, GAUSSIAN, PAIR_KERNELS, QUADRATIC, QUARTIC, TRUNCATED_GAUSSIAN, cubic, gaussian, quadratic, \
     quartic, truncated_gaussian
 from .rates import pair_ranges
+from .eos import state_into
 from .interfaces import bonded_edges
 from .pair_pressure import ACOUSTIC, EXACT, RIEMANN_SOLVERS, TWO_SHOCK, minmod, p_acoustic, p_exact, \
     p_two_shock, pair_pressure
 
 
 #: rows of the scratch array of riemann_rates_into
-WORK_ROWS = 14
+WORK_ROWS = 16
 
 
 def _make_density_sweep(pair_kernel):
@@ -122,22 +123,26 @@ def _make_force_sweep(star):
     the density sweep of the same positions and h."""
 
     @jit
-    def force_sweep(k, lo, hi, x, u, p, rho, rho0, c, ic2, vol2, sp, su, dws, du, tu):
-        """Add the pair forces (R3) of (i, i + k), lo <= i < hi."""
+    def force_sweep(k, lo, hi, x, u, p, rho, rho0, c, ic2, vol2, sp, su, dws, du, de, tu, te):
+        """Add the pair forces (R3) of (i, i + k), lo <= i < hi, and their work (R5)."""
         a, b = slice(lo, hi), slice(lo + k, hi + k)
         x_i, x_j, u_i, u_j = x[a], x[b], u[a], u[b]
         p_i, p_j, sp_i, sp_j, su_i, su_j = p[a], p[b], sp[a], sp[b], su[a], su[b]
         rho_i, rho_j, c_i, c_j, v_i, v_j = rho[a], rho[b], c[a], c[b], vol2[a], vol2[b]
         r0_i, r0_j, ic2_i, ic2_j, du_i, du_j = rho0[a], rho0[b], ic2[a], ic2[b], du[a], du[b]
+        de_i, de_j = de[a], de[b]
         for i in range(hi - lo):
             half = 0.5 * (x_j[i] - x_i[i])  # d/2 > 0
-            p_star = star(half, p_i[i], p_j[i], u_i[i], u_j[i], sp_i[i], sp_j[i], su_i[i], su_j[i],
-                          rho_i[i], rho_j[i], c_i[i], c_j[i], r0_i[i], r0_j[i], ic2_i[i], ic2_j[i])
+            p_star, u_star = star(half, p_i[i], p_j[i], u_i[i], u_j[i], sp_i[i], sp_j[i], su_i[i], su_j[i],
+                                  rho_i[i], rho_j[i], c_i[i], c_j[i], r0_i[i], r0_j[i], ic2_i[i], ic2_j[i])
             f_ij = (v_i[i] + v_j[i]) * p_star * dws[i]
             du_i[i] += f_ij
             tu[i] = f_ij
+            de_i[i] += f_ij * (u_i[i] - u_star)
+            te[i] = f_ij * (u_star - u_j[i])
         for i in range(hi - lo):
             du_j[i] -= tu[i]
+            de_j[i] += te[i]
 
     return force_sweep
 
@@ -202,8 +207,8 @@ def _own_body_sums(kind, k_max, lo, hi, limit, x, h, body, group, n_all, n_own):
 
 
 @jit
-def _force(solver, k, lo, hi, x, u, p, rho, rho0, c, ic2, vol2, sp, su, dws, du, tu):
-    args = (k, lo, hi, x, u, p, rho, rho0, c, ic2, vol2, sp, su, dws, du, tu)
+def _force(solver, k, lo, hi, x, u, p, rho, rho0, c, ic2, vol2, sp, su, dws, du, de, tu, te):
+    args = (k, lo, hi, x, u, p, rho, rho0, c, ic2, vol2, sp, su, dws, du, de, tu, te)
     if solver == TWO_SHOCK:
         _f_two_shock(*args)
     elif solver == EXACT:
@@ -219,15 +224,18 @@ SPARSE = 4
 
 
 @jit
-def _sparse_force(solver, k, lo, hi, x, u, p, rho, rho0, c, ic2, vol2, sp, su, dws, du):
-    """The force sweep's R3 for the pairs (i, i + k), lo <= i < hi, inside the reach
-    (dW_ij != 0), one by one."""
+def _sparse_force(solver, k, lo, hi, x, u, p, rho, rho0, c, ic2, vol2, sp, su, dws, du, de):
+    """The force sweep's R3 and R5 for the pairs (i, i + k), lo <= i < hi, inside the
+    reach (dW_ij != 0), one by one."""
     for i in range(hi - lo):
         if dws[i] != 0.0:
             a, b = lo + i, lo + i + k
-            f_ij = (vol2[a] + vol2[b]) * pair_pressure(solver, a, b, x, u, p, rho, rho0, c, ic2, sp, su) * dws[i]
+            p_star, u_star = pair_pressure(solver, a, b, x, u, p, rho, rho0, c, ic2, sp, su)
+            f_ij = (vol2[a] + vol2[b]) * p_star * dws[i]
             du[a] += f_ij
             du[b] -= f_ij
+            de[a] += f_ij * (u[a] - u_star)
+            de[b] += f_ij * (u_star - u[b])
 
 
 @jit
@@ -274,24 +282,33 @@ def density_from(n_all, n_own, m_rho, f, rho):
 
 
 @jit
-def riemann_rates_into(work, x, u, h, m, m_rho, f, body, group, rho0, c, kind, solver, cutoff, all_pairs,
-                       variable_h, eta, rho, du):
-    """At (x, u, h): rho (R1) into ``rho``, Du/Dt (R3, R4) into ``du``, and with
-    ``variable_h`` the next step's h = eta m / rho into ``h``. ``work`` is a
-    (WORK_ROWS, N) scratch array whose rows 7 and 13 hold 1/c^2 and -1/m
-    (``advance_riemann`` sets them once per chunk). Returns the number of pairs evaluated."""
+def riemann_rates_into(work, x, u, h, e, m, m_rho, f, body, group, law, rho0, c0, s0, g0, kind, solver, cutoff,
+                       all_pairs, variable_h, eta, rho, p, c, du, de):
+    """At (x, u, h, e): rho (R1) into ``rho``, its pressure and sound speed (solver.eos)
+    into ``p`` and ``c``, Du/Dt (R3, R4) into ``du``, De/Dt (R5) into ``de`` and, with
+    ``variable_h``, the next step's h = eta m / rho into ``h``. ``work`` is a
+    (WORK_ROWS, N) scratch array whose row 13 holds -1/m (``advance_riemann`` sets it
+    once per chunk). Returns (pairs evaluated, the first particle compressed past its
+    Hugoniot's limit or -1)."""
     n = x.shape[0]
-    p, vol2, sp, su, tu, ic2 = work[0], work[1], work[2], work[3], work[4], work[7]
+    vol2, sp, su, tu, ic2, r0, te = work[1], work[2], work[3], work[4], work[7], work[14], work[15]
     k_max, limit, lo, hi = _ranges(work, x, h, cutoff, all_pairs)
     dws, inside, pairs = _number_density(kind, k_max, lo, hi, limit, x, h, body, group, work[5], work[6], work[9])
     density_from(work[5], work[6], m_rho, f, rho)
+    bad = state_into(law, rho, e, rho0, c0, s0, g0, p, c)
+    if bad >= 0:
+        return pairs, bad
     vol, inv_dx = work[5], work[6]  # free again: V = m / rho, and 1 / (x_{i+1} - x_i)
     for i in range(n):
-        p[i] = c[i] * c[i] * (rho[i] - rho0[i])
         v = m[i] / rho[i]
         vol[i] = v
         vol2[i] = v * v
         du[i] = 0.0
+        de[i] = 0.0
+        ic2[i] = 1.0 / (c[i] * c[i])
+        # the pair solvers' linear EoS through the particle's state (R2): rho0 itself
+        # for the linear law (bit for bit), the tangent's intercept for a real one
+        r0[i] = rho0[i] if law[i] == 0 else rho[i] - p[i] * ic2[i]
     for i in range(n - 1):
         inv_dx[i] = 1.0 / (x[i + 1] - x[i])
     sp[0] = sp[n - 1] = su[0] = su[n - 1] = 0.0
@@ -302,14 +319,15 @@ def riemann_rates_into(work, x, u, h, m, m_rho, f, body, group, rho0, c, kind, s
     at = 0
     for k in range(1, k_max + 1):
         if SPARSE * inside[k] < hi[k] - lo[k]:
-            _sparse_force(solver, k, lo[k], hi[k], x, u, p, rho, rho0, c, ic2, vol2, sp, su, dws[at:], du)
+            _sparse_force(solver, k, lo[k], hi[k], x, u, p, rho, r0, c, ic2, vol2, sp, su, dws[at:], du, de)
         else:
-            _force(solver, k, lo[k], hi[k], x, u, p, rho, rho0, c, ic2, vol2, sp, su, dws[at:], du, tu)
+            _force(solver, k, lo[k], hi[k], x, u, p, rho, r0, c, ic2, vol2, sp, su, dws[at:], du, de, tu, te)
         at += hi[k] - lo[k]
-    bonded_edges(kind, solver, limit, k_max, lo, hi, dws, x, u, p, rho, rho0, c, ic2, vol2, sp, su, h, group,
-                 variable_h, eta, tu, work[8], du)
+    bonded_edges(kind, solver, limit, k_max, lo, hi, dws, x, u, p, rho, r0, c, ic2, vol2, sp, su, h, group,
+                 variable_h, eta, tu, work[8], du, de)
     neg_inv_m = work[13]
     for i in range(n):
         du[i] = du[i] * neg_inv_m[i]
+        de[i] = -de[i] * neg_inv_m[i]
         h[i] = eta * vol[i] if variable_h else h[i]
-    return pairs
+    return pairs, -1

@@ -13,21 +13,21 @@ import numpy as np
 
 from ._jit import jit
 from .kernels import w_dw
-from .rates import continuity_ij, density_diffusion_ij, pressure, viscosity_den, viscosity_ij
+from .rates import continuity_ij, density_diffusion_ij, energy_ij, pressure, viscosity_den, viscosity_ij
 
 
 @jit
-def compute_rates_scalar(x, rho, u, h, m, rho0, c, kind, cutoff, all_pairs,
-                         alpha_rho, alpha_u, beta_u, variable_h, drho, du, dh):
-    """Same arguments, results (to round-off) and pair count as ``rates.compute_rates``."""
+def scalar_rates_into(work, x, rho, u, h, p, c, m, kind, cutoff, all_pairs,
+                      alpha_rho, alpha_u, beta_u, variable_h, drho, du, dh, de):
+    """Same arguments, results (to round-off) and pair count as ``rates.rates_into``
+    (``work`` is unused), so that the integrator can run either loop."""
     n = x.shape[0]
-    p = np.empty(n)
     vol = np.empty(n)
     hmax = 0.0
     for i in range(n):
         drho[i] = 0.0
         du[i] = 0.0
-        p[i] = pressure(rho[i], rho0[i], c[i])
+        de[i] = 0.0
         vol[i] = m[i] / rho[i]
         if h[i] > hmax:
             hmax = h[i]
@@ -39,6 +39,7 @@ def compute_rates_scalar(x, rho, u, h, m, rho0, c, kind, cutoff, all_pairs,
         reach = cutoff * 0.5 * (h[i] + hmax)
         drho_i = 0.0
         du_i = 0.0
+        de_i = 0.0
         for j in range(i + 1, n):
             x_ij = x[i] - x[j]
             h_ij = 0.5 * (h[i] + h[j])
@@ -65,18 +66,26 @@ def compute_rates_scalar(x, rho, u, h, m, rho0, c, kind, cutoff, all_pairs,
             f_ij = (p_i + p_j + pi_ij) * dw_ij
             du_i += v_j * f_ij
             du[j] -= v_i * f_ij
+            work_ij = energy_ij(f_ij, u_ij)
+            de_i += v_j * work_ij
+            de[j] += v_i * work_ij
         drho[i] += drho_i
         du[i] += du_i
+        de[i] += de_i
     for i in range(n):
         du[i] = -du[i] / rho[i]
+        de[i] = 0.5 * de[i] / rho[i]
         dh[i] = -h[i] / rho[i] * drho[i] if variable_h else 0.0
     return pairs
 
 
 @jit
-def scalar_rates_into(work, x, rho, u, h, m, rho0, c, kind, cutoff, all_pairs,
-                      alpha_rho, alpha_u, beta_u, variable_h, drho, du, dh):
-    """``compute_rates_scalar`` with the signature of ``rates.rates_into``
-    (``work`` is unused), so that the integrator can run either loop."""
-    return compute_rates_scalar(x, rho, u, h, m, rho0, c, kind, cutoff, all_pairs,
-                                alpha_rho, alpha_u, beta_u, variable_h, drho, du, dh)
+def compute_rates_scalar(x, rho, u, h, m, rho0, c, kind, cutoff, all_pairs,
+                         alpha_rho, alpha_u, beta_u, variable_h, drho, du, dh):
+    """Same arguments, results (to round-off) and pair count as ``rates.compute_rates``."""
+    n = x.shape[0]
+    p = np.empty(n)
+    for i in range(n):
+        p[i] = pressure(rho[i], rho0[i], c[i])
+    return scalar_rates_into(np.empty((1, n)), x, rho, u, h, p, c, m, kind, cutoff, all_pairs,
+                             alpha_rho, alpha_u, beta_u, variable_h, drho, du, dh, np.empty(n))

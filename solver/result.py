@@ -22,6 +22,7 @@ class Frame:
     h: np.ndarray
     gauge_t: np.ndarray
     gauge_u: np.ndarray
+    e: np.ndarray = None  # specific internal energy (solver.eos; e* = e / u_impact^2)
 
 
 @dataclass
@@ -36,10 +37,12 @@ class Result:
     - ``body``: per particle, 0 for the projectile, k for target layer k;
       ``body_names``;
     - ``diagnostics``: at each frame time ("t"), total "mass", "momentum",
-      "kinetic_energy" and "energy" (kinetic plus the elastic energy the EoS stores,
-      sum m c^2 (rho0/rho - 1 - ln(rho0/rho)); a barotropic EoS has no heat, so
-      shocks dissipate it: the paper's method through its viscosity, the Riemann
-      SPH through its upwinding);
+      "kinetic_energy", "internal_energy" (sum m e, evolved by each method's
+      energy equation), "total_energy" (kinetic plus internal: the conserved
+      total), "energy" (kinetic plus the energy the bodies store reversibly, on
+      the isentrope through their rest state: ``solver.eos.Law.e_isentrope``) and
+      "heat" (internal less stored: what the shocks leave behind, through the
+      viscosity of the paper's method or the pair Riemann solvers' upwinding);
     - ``n_steps``, ``pairs`` (pair interactions evaluated), ``wall_time`` (s),
       ``cancelled`` (stopped by should_stop).
     """

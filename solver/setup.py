@@ -5,13 +5,16 @@ n = round(thickness n_per_length) particles on a uniform spacing
 dx = thickness / n starting at the body's left edge (eq. 17: x_i = (i-1) dx);
 the target is shifted right by the gap. Mass m = rho0 dx is constant
 (m_alpha/m_beta = rho_alpha/rho_beta), h = eta dx, every body starts at
-p = 0 (rho = rho0) with its own velocity. Gauge k is the particle of target
+p = 0 (rho = rho0, specific internal energy e = 0: the Hugoniot's foot) with
+its own velocity; ``eos`` holds each particle's EoS (solver.eos). Gauge k is the particle of target
 layer k initially nearest the layer's middle (ties go to the left one).
 """
 
 from dataclasses import dataclass
 
 import numpy as np
+
+from .eos import KINDS, EosParams
 
 
 @dataclass(frozen=True)
@@ -25,10 +28,12 @@ class Particles:
     c: np.ndarray
     body: np.ndarray  # 0 = projectile, k = target layer k
     gauge_index: np.ndarray
+    eos: EosParams
 
 
 def initial_particles(config):
     xs, us, rhos, hs, ms, rho0s, cs, bodies, gauges = [], [], [], [], [], [], [], [], []
+    laws, ss, gs = [], [], []
     start = 0.0
     offset = 0
     for k, (body, n) in enumerate(zip(config.bodies, config.body_counts())):
@@ -44,10 +49,15 @@ def initial_particles(config):
         rho0s.append(np.full(n, body.rho0))
         cs.append(np.full(n, body.c))
         bodies.append(np.full(n, k, dtype=np.int64))
+        laws.append(np.full(n, KINDS[body.eos], dtype=np.int64))
+        ss.append(np.full(n, body.s))
+        gs.append(np.full(n, body.gamma0))
         if k > 0:
             gauges.append(offset + int(np.argmin(np.abs(x - (start + 0.5 * body.thickness)))))
         start += body.thickness
         offset += n
     cat = np.concatenate
-    return Particles(cat(xs), cat(us), cat(rhos), cat(hs), cat(ms), cat(rho0s), cat(cs),
-                     cat(bodies), np.array(gauges, dtype=np.int64))
+    rho0, c = cat(rho0s), cat(cs)
+    return Particles(cat(xs), cat(us), cat(rhos), cat(hs), cat(ms), rho0, c,
+                     cat(bodies), np.array(gauges, dtype=np.int64),
+                     EosParams(cat(laws), rho0, c, cat(ss), cat(gs)))

@@ -13,10 +13,10 @@ from dataclasses import replace
 
 import numpy as np
 
-from . import integrate
+from . import eos, integrate
 from .errors import SimulationError
 from .kernels import KERNELS
-from .rates import cfl_dt, pressure
+from .rates import cfl_dt, signal_dt
 from .rates_riemann import RIEMANN_SOLVERS, WORK_ROWS as RIEMANN_ROWS, number_density_into
 from .result import Frame, Result
 from .setup import initial_particles
@@ -26,10 +26,17 @@ _CAUSES = {
     integrate.DENSITY_NONPOSITIVE: ("density", "density fell to zero or below"),
     integrate.H_NONPOSITIVE: ("smoothing_length", "the smoothing length fell to zero or below"),
     integrate.ORDER_LOST: ("order", "neighbouring particles passed each other (interpenetration)"),
+    integrate.COMPRESSED: ("compression", "the material was compressed to the end of its Hugoniot "
+                           "(x = 1 - rho0/rho reached 1/s, where the Mie-Gruneisen pressure is infinite)"),
+    integrate.STEP_COLLAPSED: ("time_step", "the CFL time step fell below 1e-9 of a frame"),
 }
 
 
 _ADVANCE = {"simd": integrate.advance, "scalar": integrate.advance_scalar}
+#: the most CFL steps one compiled call takes (a frame needing more takes several calls)
+CFL_CAPACITY = 100_000
+#: the conservation diagnostics of every frame (Result.diagnostics)
+DIAGNOSTICS = ("t", "mass", "momentum", "kinetic_energy", "energy", "internal_energy", "total_energy", "heat")
 
 
 def body_names(config):
@@ -40,19 +47,27 @@ def body_names(config):
     return tuple(names)
 
 
-def _failure(config, parts, status, step, t, particle, x):
+def _failure(config, parts, status, step, t, particle, x, h, c):
+    """The SimulationError of a failed step: what broke, where, and what to change for
+    the method that ran (the Riemann SPH has no viscosity and no alpha_rho)."""
     cause, what = _CAUSES[status]
-    where = body_names(config)[parts.body[particle]]
-    bound = cfl_dt(parts.h, parts.c, 1.0)
-    if config.time_step == "fixed" and config.dt > 0.5 * bound:
+    where = body_names(config)[parts.body[particle]] if particle >= 0 else "run"
+    bound = cfl_dt(h, c, 1.0)
+    smaller = "use a smaller dt, or time_step = 'cfl' with a smaller omega"
+    if cause == "compression":
+        advice = "lower the impact speed, or give this body a Hugoniot with a smaller s"
+    elif config.time_step == "fixed" and config.dt > 0.5 * bound:
         advice = (f"dt = {config.dt:g} is near or above the CFL bound min h/(c+1) = {bound:.3g} "
                   f"(eq. 19): use dt <= {0.25 * bound:.2g} or time_step = 'cfl'")
+    elif config.method == "riemann":
+        advice = f"{smaller} (the Riemann SPH's dissipation is its pair Riemann solver: alpha_u, beta_u " \
+                 "and alpha_rho do not apply)"
     elif cause == "order":
         advice = "raise alpha_u/beta_u or alpha_rho, or use a smaller dt"
     else:
-        advice = "use a smaller dt (or time_step = 'cfl' with a smaller omega), or raise alpha_u"
-    msg = (f"run unstable at t = {t:.4g} (step {step}): {what} at particle {particle}, "
-           f"x = {x:.4g}, in the {where}; {advice}")
+        advice = f"{smaller}, or raise alpha_u"
+    at = f" at particle {particle}, x = {x:.4g}, in the {where}" if particle >= 0 else ""
+    msg = f"run unstable at t = {t:.4g} (step {step}): {what}{at}; {advice}"
     return SimulationError(msg, t=t, step=step, particle=int(particle), x=float(x),
                            layer=where, cause=cause)
 
@@ -93,8 +108,11 @@ def simulate(config, on_frame=None, should_stop=None, keep_frames=True, pair_loo
 
     x = parts.x.copy()
     rho_h, u_h, h_h = parts.rho.copy(), parts.u.copy(), parts.h.copy()
-    drho, du, dh = np.zeros(n), np.zeros(n), np.zeros(n)
-    rho, u, h = rho_h.copy(), u_h.copy(), h_h.copy()
+    e_h = np.zeros(n)
+    drho, du, dh, de = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
+    rho, u, h, e = rho_h.copy(), u_h.copy(), h_h.copy(), e_h.copy()
+    p, c = np.zeros(n), parts.c.copy()
+    law = parts.eos
     gi = parts.gauge_index
     m = parts.m
     if riemann:
@@ -103,22 +121,25 @@ def simulate(config, on_frame=None, should_stop=None, keep_frames=True, pair_loo
         norm, m_rho = surface_factors(parts, group, kind, cutoff, all_pairs)
 
     frames, gauge_t, gauge_u = [], [np.zeros(1)], [parts.u[gi][None, :].copy()]
-    diag = {"t": [], "mass": [], "momentum": [], "kinetic_energy": [], "energy": []}
-    c2 = parts.c * parts.c
+    diag = {k: [] for k in DIAGNOSTICS}
+    stored = eos.StoredEnergy(config)
 
     def snapshot(t, step, new_t, new_u):
-        p = pressure(rho, parts.rho0, parts.c)
-        return Frame(t, step, x.copy(), rho.copy(), p, u.copy(), h.copy(), new_t, new_u)
+        return Frame(t, step, x.copy(), rho.copy(), eos.pressure(law, rho, e), u.copy(), h.copy(), new_t, new_u,
+                     e.copy())
 
     def emit(t, step, new_t, new_u):
         diag["t"].append(t)
         diag["mass"].append(m.sum())
         diag["momentum"].append(np.dot(m, u))
         kinetic = 0.5 * np.dot(m, u * u)
+        internal = np.dot(m, e)
+        elastic = stored.energy(parts.body, m, rho)
         diag["kinetic_energy"].append(kinetic)
-        # + the elastic energy the EoS stores, e(rho) = int p/rho^2 drho from rho0
-        ratio = parts.rho0 / rho
-        diag["energy"].append(kinetic + np.dot(m, c2 * (ratio - 1.0 - np.log(ratio))))
+        diag["energy"].append(kinetic + elastic)
+        diag["internal_energy"].append(internal)
+        diag["total_energy"].append(kinetic + internal)
+        diag["heat"].append(internal - elastic)
         if not keep_frames and on_frame is None:
             return None  # nobody looks at this frame: skip the copies
         frame = snapshot(t, step, new_t, new_u)
@@ -131,39 +152,49 @@ def simulate(config, on_frame=None, should_stop=None, keep_frames=True, pair_loo
     final = emit(0.0, 0, gauge_t[0], gauge_u[0])
     t, step, dt_prev, first, pairs, cancelled = 0.0, 0, 0.0, True, 0, False
     fixed = config.time_step == "fixed"
+    omega = 0.0 if fixed else config.omega
     total_steps = max(1, math.ceil(config.t_end / config.dt - 1e-9)) if fixed else 0
     per_frame = max(1, round(config.frame_dt / config.dt)) if fixed else 0
+    since = len(gauge_t)  # the gauge samples of the frame under way start here
     while (step < total_steps) if fixed else (t < config.t_end * (1 - 1e-12)):
         if should_stop is not None and should_stop():
             cancelled = True
             break
         if fixed:
-            steps, dt = min(per_frame, total_steps - step), config.dt
-        else:
+            steps, span = min(per_frame, total_steps - step), 0.0
+        else:  # CFL steps, each taken at its own state (integrate.next_step), to the frame's time
             span = min(config.frame_dt, config.t_end - t)
-            steps = max(1, math.ceil(span / cfl_dt(h_h, parts.c, config.omega)))
-            dt = span / steps
+            guess = signal_dt(h_h, c, u_h, omega)
+            steps = min(CFL_CAPACITY, 16 + 4 * math.ceil(span / guess))
         chunk_u = np.empty((steps, gi.shape[0]))
+        step_t = np.empty(steps)
         if riemann:
-            status, done, particle, chunk_pairs = integrate.advance_riemann(
-                x, rho_h, u_h, h_h, du, u, m, m_rho, norm, parts.body, group, parts.rho0, parts.c,
-                steps, dt, dt_prev, first, kind, solver_id, cutoff, all_pairs,
-                config.variable_h, config.eta, gi, chunk_u)
+            status, done, particle, chunk_pairs, dt_last = integrate.advance_riemann(
+                x, rho_h, u_h, h_h, e_h, du, de, u, e, p, c, m, m_rho, norm, parts.body, group,
+                law.kind, law.rho0, law.c0, law.s, law.gamma0, steps, config.dt, dt_prev, first, omega, span,
+                kind, solver_id, cutoff, all_pairs, config.variable_h, config.eta, gi, chunk_u, step_t)
         else:
-            status, done, particle, chunk_pairs = advance(
-                x, rho_h, u_h, h_h, drho, du, dh, rho, u, h, m, parts.rho0, parts.c,
-                steps, dt, dt_prev, first, kind, cutoff, all_pairs,
-                alpha_rho, config.alpha_u, config.beta_u, config.variable_h, gi, chunk_u)
-        chunk_t = (step + np.arange(1, done + 1)) * dt if fixed else t + dt * np.arange(1, done + 1)
-        first, dt_prev, pairs = False, dt, pairs + chunk_pairs
+            status, done, particle, chunk_pairs, dt_last = advance(
+                x, rho_h, u_h, h_h, e_h, drho, du, dh, de, rho, u, h, e, p, c, m,
+                law.kind, law.rho0, law.c0, law.s, law.gamma0, steps, config.dt, dt_prev, first, omega, span,
+                kind, cutoff, all_pairs, alpha_rho, config.alpha_u, config.beta_u, config.variable_h, gi,
+                chunk_u, step_t)
+        chunk_t = (step + np.arange(1, done + 1)) * config.dt if fixed else t + step_t[:done]
+        first = first and done == 0
+        dt_prev, pairs = dt_last, pairs + chunk_pairs
         step += done
-        t = step * dt if fixed else float(chunk_t[-1])
+        if done:
+            t = step * config.dt if fixed else float(chunk_t[-1])
         if status != integrate.OK:
-            raise _failure(config, parts, status, step, t, particle, x[particle])
+            raise _failure(config, parts, status, step, t, particle, x[particle] if particle >= 0 else math.nan,
+                           h_h, c)
         gauge_t.append(chunk_t)
         gauge_u.append(chunk_u[:done])
-        integrate.full_step(rho_h, u_h, h_h, drho, du, dh, dt_prev, rho, u, h)
-        final = emit(t, step, chunk_t, chunk_u[:done])
+        if not fixed and t < config.t_end * (1 - 1e-12) and done == steps:
+            continue  # the frame's span is not covered yet: more steps before its frame
+        integrate.full_step(rho_h, u_h, h_h, e_h, drho, du, dh, de, dt_prev, rho, u, h, e)
+        final = emit(t, step, np.concatenate(gauge_t[since:]), np.concatenate(gauge_u[since:]))
+        since = len(gauge_t)
 
     if final is None:  # frames were not wanted: the final state still is
         final = snapshot(t, step, gauge_t[-1], gauge_u[-1])
