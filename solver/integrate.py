@@ -27,7 +27,8 @@ import numpy as np
 from ._jit import jit
 from .eos import state_into
 from .rates import WORK_ROWS, rates_into, signal_dt
-from .rates_riemann import WORK_ROWS as RIEMANN_ROWS, density_from, number_density_into, riemann_rates_into
+from .rates_riemann import WORK_ROWS as RIEMANN_ROWS, density_from, number_density_into, pair_wave_dt, \
+    riemann_rates_into
 from .rates_scalar import scalar_rates_into
 
 OK, NOT_FINITE, DENSITY_NONPOSITIVE, H_NONPOSITIVE, ORDER_LOST, COMPRESSED, STEP_COLLAPSED = range(7)
@@ -75,13 +76,12 @@ def drift_record_check(x, u_h, du, rho, h, dt, s, gauge_idx, gauge_u):
 
 
 @jit
-def next_step(omega, dt, h, c, u, span, elapsed):
+def next_step(omega, dt, d, span, elapsed):
     """(dt of this step, the last of the chunk?): the fixed ``dt`` (omega = 0), or the
-    CFL step ``signal_dt`` taken now, shortened so that the chunk ends on ``span``
-    (the frame's time) without a sliver of a last step."""
+    CFL step ``d`` taken at the present state, shortened so that the chunk ends on
+    ``span`` (the frame's time) without a sliver of a last step."""
     if omega == 0.0:
         return dt, False
-    d = signal_dt(h, c, u, omega)
     left = span - elapsed
     if d >= left * (1.0 - 1e-12):
         return left, True
@@ -127,7 +127,8 @@ def _make_advance(rates):
                 return COMPRESSED, s, bad, pairs, dt_prev
             pairs += rates(work, x, rho, u, h, p, c, m, kind, cutoff, all_pairs,
                            alpha_rho, alpha_u, beta_u, variable_h, drho, du, dh, de)
-            step, last = next_step(omega, dt, h, c, u, span, elapsed)
+            bound = signal_dt(h, c, u, omega) if omega > 0.0 else dt
+            step, last = next_step(omega, dt, bound, span, elapsed)
             if step < MIN_STEP * span:
                 return STEP_COLLAPSED, s, -1, pairs, dt_prev
             kick = 0.5 * step if start else 0.5 * (dt_prev + step)
@@ -184,7 +185,9 @@ def advance_riemann(x, rho, u_h, h, e_h, du, de, u, e, p, c, m, m_rho, f, body, 
         pairs += done
         if bad >= 0:
             return COMPRESSED, s, bad, pairs, dt_prev
-        step, last = next_step(omega, dt, h, c, u, span, elapsed)
+        bound = min(signal_dt(h, c, u, omega), pair_wave_dt(x, u, c, omega)) \
+            if omega > 0.0 else dt
+        step, last = next_step(omega, dt, bound, span, elapsed)
         if step < MIN_STEP * span:
             return STEP_COLLAPSED, s, -1, pairs, dt_prev
         kick = 0.5 * step if start else 0.5 * (dt_prev + step)

@@ -331,3 +331,20 @@ def riemann_rates_into(work, x, u, h, e, m, m_rho, f, body, group, law, rho0, c0
         de[i] = -de[i] * neg_inv_m[i]
         h[i] = eta * vol[i] if variable_h else h[i]
     return pairs, -1
+
+
+@jit
+def pair_wave_dt(x, u, c, omega):
+    """The Riemann SPH's own CFL bound, beside eq. 19's (``rates.signal_dt``): a
+    signal must not cross the gap between two neighbours, x_(i+1) - x_i, within a
+    step, dt = omega min_i (x_(i+1) - x_i) / (max(c_i, c_(i+1)) + max(0, u_i - u_(i+1))).
+    In a body the gap is h / eta and eq. 19 is the smaller; at the impact contact the
+    two contact particles are squeezed to a tenth of the spacing (their own pair
+    Riemann problem holds them apart), and eq. 19's step, taken with their h, let
+    them pass each other (st-glass-st, st-carbon-st at omega = 0.25, particle 199)."""
+    best = np.inf
+    for i in range(x.shape[0] - 1):
+        closing = u[i] - u[i + 1]
+        d = (x[i + 1] - x[i]) / (max(c[i], c[i + 1]) + max(0.0, closing))
+        best = min(best, d)
+    return omega * best

@@ -4,7 +4,8 @@ Measured from a Result:
 
 - each crossing's transmitted and reflected state (p, u): the median over
   the particles of the plateau behind the wave, once the wave has run 60% of
-  the way through the body (``PASSED``). The plateau is chosen in Lagrangian
+  the way through the body (``PASSED``), or less where the body behind sends
+  its first reverberation sooner (``ECHO``). The plateau is chosen in Lagrangian
   coordinates (initial positions) between the boundary and the wave, each
   edge trimmed by ``MARGIN_H`` initial smoothing lengths, the width over
   which SPH spreads a shock. None while the run has not got that far.
@@ -25,6 +26,11 @@ from .waves import crossings, gauge_arrivals
 
 PASSED = 0.6
 MARGIN_H = 4.0
+#: the transmitted plateau is read before this fraction of the time the reflected wave
+#: takes to cross the body behind and come back: a thin, stiff layer (shocked epoxy
+#: between steels: a round trip of 0.05 time units at 7 km/s) rings the next body up
+#: in steps, and the single wave's prediction holds for the first step only
+ECHO = 0.8
 
 
 @dataclass(frozen=True)
@@ -76,7 +82,8 @@ def _reflected_speed(c, bodies):
     if c.reflected == "shock":
         j = math.sqrt(c.reflected_jump / (1.0 / c.incident_rho - 1.0 / c.rho_behind))
         return j / body.rho0
-    return body.c * c.rho_behind / body.rho0  # the fan's tail, at the contact's density
+    sound = float(body.law.c(c.rho_behind, c.e_behind)) if body.eos != "linear" else body.c
+    return sound * c.rho_behind / body.rho0  # the fan's tail, at the contact's density
 
 
 def measure(result):
@@ -91,6 +98,9 @@ def measure(result):
         trans = refl = None
         if c.ahead >= 0:
             depth = PASSED * bodies[c.ahead].thickness
+            if c.behind > 0:  # not later than the first reverberation of the body behind (below)
+                echo = 2.0 * bodies[c.behind].thickness / _reflected_speed(c, bodies)
+                depth = min(depth, ECHO * echo * c.speed)
             trans = _plateau(result, x0, c.ahead, c.x0 + margin, c.x0 + depth - margin, c.t + depth / c.speed)
         depth = PASSED * bodies[c.behind].thickness
         if c.ahead >= 0:

@@ -16,7 +16,8 @@ shock crosses the next body (initial, rest-density thickness d) in
 d rho0 / j, j = sqrt(p*/(1/rho0 - 1/rho*)) its mass flux, which times the
 next crossing and the gauges. After the last layer the lead shock meets the
 free surface (p = 0): the free surface moves at u_b + c ln(rho_b/rho0),
-twice the particle velocity jump in the acoustic limit.
+twice the particle velocity jump in the acoustic limit. A Mie-Gruneisen body's
+loci are its Hugoniot through the state and its isentrope (solver.exact).
 
 Acoustic predictions (linear in p): at the impact p = Z1 Z2/(Z1 + Z2) (u_p - u_t);
 at an interface the transmitted pressure T p_inc and the reflected jump
@@ -52,6 +53,9 @@ class Crossing:
     reflected: str      #: "shock" or "rarefaction"
     acoustic_p: float   #: the transmitted pressure of linear acoustics
     speed: float        #: the transmitted shock's speed through the rest-density body ahead (d rho0/j per time)
+    incident_e: float = 0.0  #: specific internal energy behind the incident shock
+    e_ahead: float = 0.0     #: ... behind the transmitted shock
+    e_behind: float = 0.0    #: ... behind the reflected wave
 
     @property
     def reflected_jump(self):
@@ -63,17 +67,23 @@ class Crossing:
         return self.acoustic_p - self.incident_p
 
 
-def locus(rho, u, rho0, c, direction, p):
+def locus(rho, u, rho0, c, direction, p, law=None, e=0.0):
     """Velocities of the states at pressures ``p`` (array) reachable from
     (rho, u) of a body (rho0, c) by one wave running ``direction`` (+1 right,
     -1 left) into it: its Hugoniot locus, shock branch above its pressure,
-    rarefaction branch below. Pressures below -rho0 c^2 (rho <= 0) give nan."""
-    side = Side(rho, u, rho0, c)
+    rarefaction branch below (a Mie-Gruneisen body's: ``law`` and the state's
+    energy ``e``; the release branch is its isentrope, not the mirrored
+    Hugoniot). Pressures the state cannot reach (rho <= 0 for the linear law,
+    past the Hugoniot's limit or the isentrope's table) give nan."""
+    side = Side(rho, u, rho0, c, law if law is not None and law.mie_gruneisen else None, e)
     out = np.full(np.shape(p), np.nan)
     flat = out.reshape(-1)
     for i, pi in enumerate(np.asarray(p, dtype=float).reshape(-1)):
-        if side.rho_at(pi) > 0.0:
-            flat[i] = u + direction * side.f(pi)
+        try:
+            if side.rho_at(pi) > 0.0:
+                flat[i] = u + direction * side.f(pi)
+        except ValueError:  # beyond the real law's reach
+            pass
     return out
 
 
@@ -94,30 +104,32 @@ def crossings(config):
     x_contact = edges[2] if config.gap > 0 else edges[1]
     proj, first = bodies[0], bodies[1]
     u_p, u_t = config.projectile_velocity, config.target_velocity
-    s = star_state(Side(proj.rho0, u_p, proj.rho0, proj.c), Side(first.rho0, u_t, first.rho0, first.c))
+    s = star_state(Side.of(proj, u=u_p), Side.of(first, u=u_t))
     z1, z2 = proj.impedance, first.impedance
     t = _contact_time(config)
     out = [Crossing("impact", t, x_contact, 0, 1, 0.0, u_p, proj.rho0, s.p, s.u, s.rho_left, s.rho_right,
-                    "shock", z1 * z2 / (z1 + z2) * (u_p - u_t), _shock_speed(first.rho0, s.p, s.rho_right))]
+                    "shock", z1 * z2 / (z1 + z2) * (u_p - u_t), _shock_speed(first.rho0, s.p, s.rho_right),
+                    0.0, s.e_right, s.e_left)]
     x = x_contact
     for k in range(1, len(bodies)):
         prev = out[-1]
         layer = bodies[k]
         t += layer.thickness / prev.speed
         x += layer.thickness
-        behind = Side(prev.rho_ahead, prev.u, layer.rho0, layer.c)
+        behind = Side.of(layer, prev.rho_ahead, prev.u, prev.e_ahead)
         if k + 1 < len(bodies):
             nxt = bodies[k + 1]
-            s = star_state(behind, Side(nxt.rho0, u_t, nxt.rho0, nxt.c))
+            s = star_state(behind, Side.of(nxt, u=u_t))
             _, trans = acoustic_coefficients(layer.impedance, nxt.impedance)
             out.append(Crossing(f"interface {k}|{k + 1}", t, x, k, k + 1, prev.p, prev.u, prev.rho_ahead,
                                 s.p, s.u, s.rho_left, s.rho_right,
                                 "shock" if s.p > prev.p else "rarefaction", trans * prev.p,
-                                _shock_speed(nxt.rho0, s.p, s.rho_right)))
+                                _shock_speed(nxt.rho0, s.p, s.rho_right), prev.e_ahead, s.e_right, s.e_left))
         else:  # the free surface: the pressure falls to 0 through a rarefaction
             u_free = prev.u - behind.f(0.0)
             out.append(Crossing("free surface", t, x, k, -1, prev.p, prev.u, prev.rho_ahead, 0.0, u_free,
-                                layer.rho0, math.nan, "rarefaction", 0.0, math.nan))
+                                behind.rho_at(0.0), math.nan, "rarefaction", 0.0, math.nan, prev.e_ahead,
+                                math.nan, behind.e_at(0.0)))
     return out
 
 
