@@ -55,4 +55,19 @@ LESSONS = (
                    "on the particles next to it; the Riemann SPH hands the pressure across the interface "
                    "to each layer as its own edge would feel it, and shows none.",
     },
+    {
+        "title": "6. Why real aluminium pushes back harder than a spring",
+        "settings": {"preset": "al-glass-al", "t_end": 0.45, "method": "riemann", "density_term": True, "impact_speed": 7.0,
+                     "material_projectile": "al2024", "material_layer1": "al2024", "material_layer2": "pmma",
+                     "material_layer3": "al2024", "side_by_side": True, "twin": "eos"},
+        "caption": "Aluminium 2024 hits aluminium with a PMMA layer at 7 km/s. Left: the materials on their "
+                   "measured shock Hugoniots (Mie-Gruneisen, Steinberg's and Kinslow's data); beside it the "
+                   "same stack with the paper's linear law, a spring of the same stiffness at rest "
+                   "(K = rho0 c0^2). The real impact pressure is 97.6 GPa, the spring's 71.7: a compressed "
+                   "metal stiffens (its shock runs at Us = c0 + s up, s = 1.34), so stopping the same impact "
+                   "takes more pressure. On the p-u plane the real loci bend upwards, and the PMMA takes "
+                   "54.6 GPa against the spring's 35.6. The conservation table shows where the impact's "
+                   "energy went: kinetic plus internal stays constant, and the heat the shocks left behind "
+                   "is what the material keeps after the pressure has gone.",
+    },
 )

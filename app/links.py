@@ -60,6 +60,7 @@ class Links(param.Parameterized):
                 self.preset = updates.pop("preset")
             if updates:
                 self.param.update(**updates)
+                self.keep_explicit_eos(updates)
         if errors:
             self.warn("; ".join(errors))
         return errors
@@ -85,6 +86,7 @@ class Links(param.Parameterized):
             if "preset" in settings:  # first: a preset sets every control, the step then changes some
                 self.preset = settings.pop("preset")
             self.param.update(**settings, lesson=k, lesson_caption=f"**{step['title']}**\n\n{step['caption']}")
+            self.keep_explicit_eos(settings)
             self._restart_due = True
 
     def next_lesson(self, *_):

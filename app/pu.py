@@ -8,7 +8,10 @@ it (right-running into the target layers, left-running into the
 projectile). Dashed: the locus of the reflected wave through the state
 behind the lead shock, at each interface it reaches. Where a dashed line
 meets the next body's solid one is the impedance match: the transmitted and
-reflected state (solver.waves.crossings), numbered in order. The SPH
+reflected state (solver.waves.crossings), numbered in order. A Mie-Gruneisen
+body's loci are its measured Hugoniot (shock) and its isentrope (release; not
+the mirrored Hugoniot of the quick impedance-match tools: the two part at high
+pressure); a linear-law body's are the paper's. The SPH
 particles' (u, p) at the playhead move over them, one colour per material:
 a plateau is a cluster on a match point, a shock a line of points between
 two states.
@@ -43,7 +46,7 @@ def loci_columns(config, colors, labels, ranges):
     xs, ys, color, dash, name = [], [], [], [], []
     for k, body in enumerate(config.bodies):
         u0 = config.projectile_velocity if k == 0 else config.target_velocity
-        u = locus(body.rho0, u0, body.rho0, body.c, -1 if k == 0 else 1, p)
+        u = locus(body.rho0, u0, body.rho0, body.c, -1 if k == 0 else 1, p, body.law)
         keep = np.isfinite(u)
         xs.append(u[keep])
         ys.append(p[keep])
@@ -52,7 +55,7 @@ def loci_columns(config, colors, labels, ranges):
         name.append(f"{'projectile' if k == 0 else f'layer {k}'} ({labels[k]}) from rest")
     for c in crossings(config)[1:-1]:
         body = config.bodies[c.behind]
-        u = locus(c.incident_rho, c.incident_u, body.rho0, body.c, -1, p)
+        u = locus(c.incident_rho, c.incident_u, body.rho0, body.c, -1, p, body.law, c.incident_e)
         keep = np.isfinite(u)
         xs.append(u[keep])
         ys.append(p[keep])

@@ -105,17 +105,20 @@ def _sparkline(series, width=260, height=60):
 
 def conservation_html(runs):
     """Mass, momentum and energy of each run over time ((label, Result.diagnostics) pairs):
-    the largest drift of mass and momentum, and the energy (kinetic + elastic) the shocks
-    dissipated, with E(t)/E(0) drawn for each run."""
+    the largest drift of mass, momentum and total energy (kinetic + internal, which each
+    method's energy equation conserves), and the heat the shocks left behind (internal
+    energy less what the bodies store reversibly), with heat(t)/E(0) drawn for each run."""
     rows, series = [], []
     for (label, d), colour in zip(runs, _LINE_COLOURS):
-        mass, mom, energy = d["mass"], d["momentum"], d["energy"]
+        mass, mom, total, heat = d["mass"], d["momentum"], d["total_energy"], d["heat"]
+        e0 = max(total[0], 1e-300)
         scale = math.sqrt(2.0 * mass[0] * max(d["kinetic_energy"][0], 1e-300))  # a momentum of the run
         rows.append([f'<span style="color:{colour}">■</span> {html.escape(label)}',
                      f"{abs(mass - mass[0]).max() / mass[0]:.1e}", f"{abs(mom - mom[0]).max() / scale:.1e}",
-                     f"{100 * (1 - energy[-1] / energy[0]):.2f}%"])
-        series.append((d["t"], energy / energy[0]))
-    head = ["run", "mass drift", "momentum drift", "energy dissipated by the end"]
-    return ("<b>Conservation</b> (drifts relative to the mass and to the momentum sqrt(2 M E_kin);"
-            " energy = kinetic + elastic, which shocks dissipate)" + _table(head, rows)
-            + f"<div>E(t) / E(0), t from 0 to {float(runs[0][1]['t'][-1]):.2f}</div>" + _sparkline(series))
+                     f"{abs(total - total[0]).max() / e0:.1e}", f"{100 * heat[-1] / e0:.2f}%"])
+        series.append((d["t"], heat / e0))
+    head = ["run", "mass drift", "momentum drift", "energy drift", "heat left by the shocks"]
+    return ("<b>Conservation</b> (drifts relative to the mass, the momentum sqrt(2 M E_kin) and the "
+            "energy E = kinetic + internal; heat: the internal energy the shocks left, beyond what the "
+            "materials store elastically, as a share of E)" + _table(head, rows)
+            + f"<div>heat(t) / E, t from 0 to {float(runs[0][1]['t'][-1]):.2f}</div>" + _sparkline(series))

@@ -171,7 +171,7 @@ class Explorer(Links, Settings):
             self.runs.hide("twin")
             return
         twin = self.twin_config(cfg)
-        self.live.twin_figure.title.text = f"pressure p, {method_label(twin)}"
+        self.live.twin_figure.title.text = f"pressure p, {method_label(twin, self.twin)}"
         self.runs.show("twin", twin, lambda: RunRecord(twin), live=self._live)
 
     def _show_reference(self, cfg):
@@ -274,10 +274,10 @@ class Explorer(Links, Settings):
         if rec.readouts is None:
             return
         text = readouts_html(rec.readouts, self.gpa_per_unit(rec.config), self.spall_strength)
-        runs = [(method_label(rec.config), rec)]
+        runs = [(method_label(rec.config, self.twin if self.side_by_side else None), rec)]
         twin = self.runs.shown("twin") if self.side_by_side else None
         if twin is not None and twin.status == "done" and twin.readouts is not None:
-            runs.append((method_label(twin.config), twin))
+            runs.append((method_label(twin.config, self.twin), twin))
             text += beside_html([(label, r.readouts) for label, r in runs])
         self.readouts = text + conservation_html([(label, r.result.diagnostics) for label, r in runs])
 

@@ -2,7 +2,8 @@
 and the solver Config they make. No Panel here (tested without a page).
 
 A preset sets every control; a library material gives its body's rho0 and Ca
-from the impact speed (paper eq. 6); ``config()`` builds the run's Config and
+from the impact speed (paper eq. 6) and, where it has a measured Hugoniot, runs
+on it (Mie-Gruneisen: s and gamma0; its EoS control switches it back); ``config()`` builds the run's Config and
 refuses, in one line (ConfigError), what the solver would not take.
 """
 
@@ -36,19 +37,53 @@ def _material():
                           doc="library material in physical units, or custom rho0/Ca")
 
 
+def _eos():
+    return param.Selector(default="linear", objects=["linear", "mie-gruneisen"], doc=(
+        "The body's equation of state: the paper's linear law p = c^2 (rho - rho0), or "
+        "Mie-Gruneisen on the measured shock Hugoniot Us = c0 + s up (solver.eos)"))
+
+
+def _s(default=0.0):
+    return param.Number(default, bounds=(0.0, 4.0), step=0.01, doc="slope s of the Hugoniot Us = c0 + s up")
+
+
+def _gamma0(default=0.0):
+    return param.Number(default, bounds=(0.0, 4.0), step=0.01, doc="Gruneisen's gamma0 (Gamma rho = gamma0 rho0)")
+
+
 def twin_config(cfg, twin):
     """The run beside ``cfg``: with ``twin`` "method" the other method; with "term" the
     paper's new term switched the other way (a Riemann run's twin is then the paper's
     SPH with the term, the paper's own method)."""
     if twin == "method":
         return replace(cfg, method="riemann" if cfg.method == "paper" else "paper")
+    if twin == "eos":
+        return replace(cfg, projectile=other_eos(cfg.projectile), layers=tuple(other_eos(l) for l in cfg.layers))
     if cfg.method == "riemann":
         return replace(cfg, method="paper", density_term=True)
     return replace(cfg, density_term=not cfg.density_term)
 
 
-def method_label(cfg):
-    """How a run is named beside another: its method, and the paper's term setting."""
+def other_eos(body):
+    """``body`` with the other equation of state, where it has a Hugoniot (s > 0)."""
+    if body.eos == "mie-gruneisen":
+        return replace(body, eos="linear")
+    return replace(body, eos="mie-gruneisen") if body.s > 0 else body
+
+
+def eos_label(cfg):
+    """Which laws the bodies follow: "real Hugoniots", "linear law" or "mixed laws"."""
+    kinds = {b.eos for b in cfg.bodies}
+    if kinds == {"linear"}:
+        return "linear law"
+    return "real Hugoniots" if kinds == {"mie-gruneisen"} else "mixed laws"
+
+
+def method_label(cfg, twin=None):
+    """How a run is named beside another: its method, and the paper's term setting (with
+    ``twin`` "eos": its equation of state)."""
+    if twin == "eos":
+        return eos_label(cfg)
     if cfg.method == "riemann":
         return "Riemann SPH"
     return f"with the new term (alpha_rho = {cfg.alpha_rho:g})" if cfg.density_term else "standard SPH (no density term)"
@@ -64,15 +99,27 @@ class Settings(param.Parameterized):
     material_projectile = _material()
     rho0_projectile = _rho0(1.0)
     ca_projectile = _ca(3.7)
+    eos_projectile = _eos()
+    s_projectile = _s()
+    gamma0_projectile = _gamma0()
     material_layer1 = _material()
     rho0_layer1 = _rho0(1.0)
     ca_layer1 = _ca(3.7)
+    eos_layer1 = _eos()
+    s_layer1 = _s()
+    gamma0_layer1 = _gamma0()
     material_layer2 = _material()
     rho0_layer2 = _rho0(0.7037)
     ca_layer2 = _ca(7.6)
+    eos_layer2 = _eos()
+    s_layer2 = _s()
+    gamma0_layer2 = _gamma0()
     material_layer3 = _material()
     rho0_layer3 = _rho0(1.0)
     ca_layer3 = _ca(3.7)
+    eos_layer3 = _eos()
+    s_layer3 = _s()
+    gamma0_layer3 = _gamma0()
     method = param.Selector(default="paper", objects=["paper", "riemann"], doc=(
         "How particles interact: the paper's SPH (its density from the continuity equation, with "
         "the new term), or the Riemann SPH (density from the particle spacing, and each pair pushed "
@@ -103,13 +150,14 @@ class Settings(param.Parameterized):
     show_reference = param.Boolean(False, doc="overlay the Godunov reference (solver.reference)")
     side_by_side = param.Boolean(False, doc="a second run beside this one: the new term switched, "
                                  "or the other method (see 'beside it')")
-    twin = param.Selector(default="term", objects=["term", "method"], doc=(
+    twin = param.Selector(default="term", objects=["term", "method", "eos"], doc=(
         "What the run beside changes: 'term' switches the paper's new term (Fig. 3 vs Fig. 4), "
-        "'method' shows the other method (the paper's SPH beside the Riemann SPH)."))
+        "'method' shows the other method (the paper's SPH beside the Riemann SPH), 'eos' the other "
+        "equation of state (the linear law beside the real Hugoniots)."))
     time = param.Number(0.0, bounds=(0.0, 100.0), doc="the playhead a link opens at (the page plays from there)")
 
     CONFIG_PARAMS = ("impact_speed", "reference_density",
-                     *(f"{k}_{b}" for b in BODIES for k in ("material", "rho0", "ca")),
+                     *(f"{k}_{b}" for b in BODIES for k in ("material", "rho0", "ca", "eos", "s", "gamma0")),
                      "method", "alpha_rho", "density_term", "gap", "n_per_length", "t_end", "eta", "kernel",
                      "time_step", "dt", "omega")
 
@@ -119,7 +167,10 @@ class Settings(param.Parameterized):
         self._names = {}
         self._geometry = None
         self._apply_preset(preset)
-        self.param.update(**{k: v for k, v in params.items() if k != "preset"})
+        self.param.watch(self._on_new_material, [f"material_{b}" for b in BODIES])
+        rest = {k: v for k, v in params.items() if k != "preset"}
+        self.param.update(**rest)
+        self.keep_explicit_eos(rest)
 
     def _apply_preset(self, name):
         cfg = solver.load_case(name)
@@ -127,14 +178,16 @@ class Settings(param.Parameterized):
                   "t_end": cfg.t_end, "density_term": cfg.density_term, "kernel": cfg.kernel, "eta": cfg.eta,
                   "time_step": cfg.time_step, "dt": cfg.dt, "omega": cfg.omega}
         for key, body in zip(BODIES, cfg.bodies):
-            values.update({f"material_{key}": "custom", f"rho0_{key}": body.rho0, f"ca_{key}": body.ca})
+            values.update({f"material_{key}": "custom", f"rho0_{key}": body.rho0, f"ca_{key}": body.ca,
+                           f"eos_{key}": body.eos, f"s_{key}": body.s, f"gamma0_{key}": body.gamma0})
             self._names[key] = body.name
         self._geometry = cfg
         self.param.update(**values)
 
     @param.depends("impact_speed", "reference_density", *(f"material_{b}" for b in BODIES), watch=True)
     def _on_material(self):
-        """Library materials give rho0 and Ca from the impact speed (paper eq. 6)."""
+        """Library materials give rho0 and Ca from the impact speed (paper eq. 6), and
+        their Hugoniot's s and gamma0 (``_on_new_material``)."""
         values = {}
         if self.material_projectile != "custom":
             values["reference_density"] = MATERIALS[self.material_projectile].density
@@ -144,13 +197,35 @@ class Settings(param.Parameterized):
             if key != "custom":
                 rho0, ca = MATERIALS[key].nondim(self.impact_speed, ref)
                 values[f"rho0_{b}"], values[f"ca_{b}"] = round(rho0, 6), round(ca, 6)
+                hug = MATERIALS[key].hugoniot
+                values[f"s_{b}"], values[f"gamma0_{b}"] = (hug.s, hug.gamma0) if hug else (0.0, 0.0)
+                if hug is None:
+                    values[f"eos_{b}"] = "linear"  # no open Us-up fit: the paper's law
                 self._names[b] = key
         self.param.update(**values)
+
+    def _on_new_material(self, *events):
+        """A material just chosen runs on its real Hugoniot where it has one (physical units
+        mean real materials); its EoS control can then switch it to the linear law."""
+        values = {}
+        for event in events:
+            b = event.name[len("material_"):]
+            if event.new != "custom" and MATERIALS[event.new].hugoniot is not None:
+                values[f"eos_{b}"] = "mie-gruneisen"
+        self.param.update(**values)
+
+    def keep_explicit_eos(self, values):
+        """After ``values`` were applied together (a URL, a lesson step): the EoS they
+        name stands, whatever their materials chose by default."""
+        eos = {k: v for k, v in values.items() if k.startswith("eos_") and k in self.param}
+        if eos:
+            self.param.update(**eos)
 
     def config(self):
         """The solver Config of the current controls (ConfigError if refused)."""
         geo = self._geometry
-        bodies = [Layer(getattr(self, f"rho0_{b}"), getattr(self, f"ca_{b}"), g.thickness, self._names[b])
+        bodies = [Layer(getattr(self, f"rho0_{b}"), getattr(self, f"ca_{b}"), g.thickness, self._names[b],
+                        getattr(self, f"eos_{b}"), getattr(self, f"s_{b}"), getattr(self, f"gamma0_{b}"))
                   for b, g in zip(BODIES, geo.bodies)]
         frame_dt = max(geo.frame_dt, self.t_end / 600)  # at most ~600 frames per run
         return solver.Config(

@@ -26,6 +26,9 @@ TIPS = {
           "stiffness K. Large Ca: a soft material, strongly compressed.",
     "material": "A material of the library in physical units: rho0 and Ca then follow from the impact "
                 "speed (paper eq. 6).",
+    "eos": "The paper's linear law p = c^2 (rho - rho0), or Mie-Gruneisen on the material's measured "
+           "shock Hugoniot Us = c0 + s up: real metals stiffen as they are compressed, and the heat a "
+           "shock leaves raises their pressure (gamma0).",
     "density_term": "Switch the paper's new term (eq. 22) on, or run standard SPH.",
     "show_reference": "Overlay the Godunov reference: the same problem solved on a fine grid with the "
                       "exact Riemann solver at every cell face.",
@@ -34,7 +37,8 @@ TIPS = {
     "method": "The paper's SPH (density from the continuity equation, with its new term), or the Riemann "
               "SPH (density from the particle spacing; each pair pushed by the contact pressure of a "
               "Riemann problem between them).",
-    "twin": "What the run beside changes: the new term, or the method.",
+    "twin": "What the run beside changes: the new term, the method, or the equation of state (eos: "
+            "the linear law beside the real Hugoniots).",
     "n_per_length": "Particles per unit length: resolution; the run time grows with it.",
     "t_end": "How long to simulate, in units of L / u_impact.",
     "dt": "Fixed time step (paper: 1e-4); too large and the run goes unstable and says so.",
@@ -71,27 +75,51 @@ def _body_section(explorer, body):
     return {"title": BODY_TITLES[body], "open": body == "layer2", "items": [
         _select(explorer, f"material_{body}", "material", TIPS["material"]),
         _slider(explorer, f"rho0_{body}", "density rho0", 3),
-        _slider(explorer, f"ca_{body}", "Cauchy number Ca", 3)]}
+        _slider(explorer, f"ca_{body}", "Cauchy number Ca", 3),
+        {"kind": "radio", "name": f"eos_{body}", "label": "equation of state", "tip": TIPS["eos"],
+         "options": list(explorer.param[f"eos_{body}"].objects)},
+        _slider(explorer, f"s_{body}", "Hugoniot slope s", 3),
+        _slider(explorer, f"gamma0_{body}", "Gruneisen gamma0", 2)]}
+
+
+def _law(values, b):
+    key = values[f"material_{b}"]
+    if key != "custom" and MATERIALS[key].hugoniot is None:
+        return "linear: no open Us-up fit found"
+    if values[f"eos_{b}"] == "linear":
+        return "linear"
+    return f"Mie-Gruneisen, s {values[f's_{b}']:.3f}, gamma0 {values[f'gamma0_{b}']:.2f}"
 
 
 def materials_table(explorer, values):
-    """The bodies' materials, rho0, Ca, sound speed c = Ca^-1/2 and impedance Z = rho0 c (HTML)."""
+    """The bodies' materials, rho0, Ca, sound speed at rest c = Ca^-1/2 (c0 of a
+    Hugoniot), impedance Z = rho0 c and equation of state (HTML)."""
     rows = []
     for b in BODIES:
         rho0, ca, key = values[f"rho0_{b}"], values[f"ca_{b}"], values[f"material_{b}"]
         name = MATERIALS[key].label if key != "custom" else (explorer._names.get(b) or "custom")
         c = ca ** -0.5
         rows.append(f"<tr><td>{html.escape(BODY_TITLES[b].replace('Target ', ''))}</td><td>{html.escape(name)}</td>"
-                    f"<td>{rho0:.4f}</td><td>{ca:.3f}</td><td>{c:.3f}</td><td>{rho0 * c:.3f}</td></tr>")
-    return ("<table><tr><th>body</th><th>material</th><th>rho0</th><th>Ca</th><th>c</th><th>Z</th></tr>"
+                    f"<td>{rho0:.4f}</td><td>{ca:.3f}</td><td>{c:.3f}</td><td>{rho0 * c:.3f}</td>"
+                    f"<td>{html.escape(_law(values, b))}</td></tr>")
+    return ("<table><tr><th>body</th><th>material</th><th>rho0</th><th>Ca</th><th>c</th><th>Z</th><th>EoS</th></tr>"
             + "".join(rows) + "</table>")
 
 
 def _derive(explorer):
-    """(disabled, texts) of the controls' values: a library material fixes rho0 and Ca;
-    the case's description and the materials table follow the values."""
+    """(disabled, texts) of the controls' values: a library material fixes rho0, Ca, s
+    and gamma0 (a material without a Hugoniot also its linear law); s and gamma0 apply to
+    the Mie-Gruneisen law; the case's description and the materials table follow the values."""
     def derive(values):
-        off = [f"{k}_{b}" for b in BODIES if values[f"material_{b}"] != "custom" for k in ("rho0", "ca")]
+        off = []
+        for b in BODIES:
+            key = values[f"material_{b}"]
+            if key != "custom":
+                off += [f"{k}_{b}" for k in ("rho0", "ca", "s", "gamma0")]
+                if MATERIALS[key].hugoniot is None:
+                    off.append(f"eos_{b}")
+            elif values[f"eos_{b}"] == "linear":
+                off += [f"s_{b}", f"gamma0_{b}"]
         return off, {"describe": html.escape(DESCRIPTIONS[values["preset"]]),
                      "materials": materials_table(explorer, values)}
     return derive

@@ -141,9 +141,13 @@ def _body(table, where, length_key, materials_ctx):
                  values.get("s", 0.0), values.get("gamma0", 0.0))
 
 
-def config_from_dict(data, name="custom"):
-    """Build a Config from a dict in the case-file layout (presets and TOML files)."""
+def config_from_dict(data, name="custom", eos=None):
+    """Build a Config from a dict in the case-file layout (presets and TOML files).
+    ``eos`` ("linear" or "mie-gruneisen"): every body's equation of state, whatever
+    the file says (``sph1d run --eos``)."""
     data = _table(data, "case")
+    if eos is not None:
+        data = _with_eos(data, eos)
     _only(data, _TOP_KEYS, "the top level")
     for key in _REQUIRED_TOP:
         if key not in data:
@@ -178,7 +182,25 @@ def config_from_dict(data, name="custom"):
     )
 
 
-def load_toml(path):
+def _with_eos(data, eos):
+    """The case-file dict with every body's ``eos`` set to ``eos`` (a linear law drops
+    s and gamma0)."""
+    def body(table):
+        if not isinstance(table, dict):
+            return table
+        out = {k: v for k, v in table.items() if eos != "linear" or k not in ("s", "gamma0")}
+        out["eos"] = eos
+        return out
+    out = dict(data)
+    if isinstance(data.get("projectile"), dict):
+        out["projectile"] = body(data["projectile"])
+    target = data.get("target")
+    if isinstance(target, dict) and isinstance(target.get("layers"), list):
+        out["target"] = {**target, "layers": [body(l) for l in target["layers"]]}
+    return out
+
+
+def load_toml(path, eos=None):
     """Read a TOML case file; every problem is one ConfigError line starting with the file name."""
     path = Path(path)
     try:
@@ -190,18 +212,19 @@ def load_toml(path):
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: not valid TOML: {exc}") from None
     try:
-        return config_from_dict(data, name=path.stem)
+        return config_from_dict(data, name=path.stem, eos=eos)
     except ConfigError as exc:
         raise ConfigError(f"{path}: {exc}") from None
 
 
-def load_case(name_or_path):
-    """A preset by name (see PRESETS) or a TOML case file by path -> Config."""
+def load_case(name_or_path, eos=None):
+    """A preset by name (see PRESETS) or a TOML case file by path -> Config; ``eos``
+    sets every body's equation of state (``config_from_dict``)."""
     if isinstance(name_or_path, str) and name_or_path in PRESETS:
-        return config_from_dict(PRESETS[name_or_path], name=name_or_path)
+        return config_from_dict(PRESETS[name_or_path], name=name_or_path, eos=eos)
     path = Path(name_or_path)
     if path.suffix == ".toml" or path.exists():
-        return load_toml(path)
+        return load_toml(path, eos=eos)
     raise ConfigError(f"no preset or case file named {str(name_or_path)!r}; presets: {', '.join(PRESETS)}")
 
 

@@ -63,6 +63,9 @@ def build_parser():
     run.add_argument("--dt", type=_float, help="fixed time step")
     run.add_argument("--cfl", action="store_true", help="CFL time step (eq. 19) instead of a fixed dt")
     run.add_argument("--kernel", help="gaussian, cubic, quartic, quadratic, truncated_gaussian")
+    run.add_argument("--eos", choices=("linear", "mie-gruneisen"),
+                     help="every body's equation of state (mie-gruneisen: library materials with a Hugoniot, "
+                          "or bodies that give s and gamma0)")
     run.add_argument("--gauges-csv", metavar="PATH", help="write the gauge histories (t,A,B,C,...)")
     run.add_argument("--profiles-csv", metavar="PATH", help="write x,rho,p,u,h,material at --at")
     run.add_argument("--at", type=_float, metavar="T", help="time of the profiles")
@@ -80,6 +83,7 @@ def build_parser():
     wv.add_argument("--no-density-term", action="store_true", help="standard SPH (alpha_rho = 0)")
     _method_options(wv)
     wv.add_argument("--n-per-length", type=_int, help="particles per unit length")
+    wv.add_argument("--eos", choices=("linear", "mie-gruneisen"), help="every body's equation of state")
     wv.add_argument("--t-end", type=_float, help="end time (default: long enough for the lead shock "
                     "to reach the free surface)")
     st = sub.add_parser("study", help="run a parameter study (TOML study file) on dask; see README")
@@ -267,7 +271,9 @@ def _summary(config, result):
         print(f"{name:>5} {mid:8.4f} {g.min():9.4f} {g.max():9.4f} {g[-1]:9.4f}")
     d = result.diagnostics
     print(f"max p at t_end = {result.final.p.max():.5f}; momentum drift = "
-          f"{d['momentum'][-1] - d['momentum'][0]:.2e}")
+          f"{d['momentum'][-1] - d['momentum'][0]:.2e}; total energy drift = "
+          f"{(d['total_energy'][-1] - d['total_energy'][0]) / d['kinetic_energy'][0]:.2e} of the kinetic "
+          f"energy; heat left by the shocks = {d['heat'][-1] / d['kinetic_energy'][0]:.1%} of it")
 
 
 def _run(args):
@@ -275,7 +281,7 @@ def _run(args):
         raise ConfigError("--profiles-csv needs --at T (the time of the profiles)")
     if args.at is not None and not args.profiles_csv:
         raise ConfigError("--at is only used with --profiles-csv PATH")
-    config = dataclasses.replace(load_case(args.case), **_overrides(args))
+    config = dataclasses.replace(load_case(args.case, eos=args.eos), **_overrides(args))
     if args.at is not None and not 0.0 <= args.at <= config.t_end:
         raise ConfigError(f"--at must be in [0, t_end = {config.t_end:g}], got {args.at:g}")
     bar = None
@@ -308,7 +314,7 @@ def _run(args):
 def _waves(args):
     from .readouts import format_readouts, measure
     from .waves import crossings
-    config = load_case(args.case)
+    config = load_case(args.case, eos=args.eos)
     changes = {}
     if args.alpha_rho is not None:
         changes["alpha_rho"] = args.alpha_rho

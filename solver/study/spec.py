@@ -16,7 +16,8 @@ A study file (TOML)::
                                 # (t = gap / impact speed + at), so gaps compare alike
 
     [[axis]]
-    field = "layer2.rho0"       # Config field, or projectile.X / layerK.X (X: rho0, ca, thickness)
+    field = "layer2.rho0"       # Config field, or projectile.X / layerK.X (X: rho0, ca, c0, thickness,
+                                # eos ("linear" or "mie-gruneisen"), s, gamma0)
     values = [0.3, 0.5, 0.7]    # or: start, stop, num (grid) / low, high (lhs)
 
     [[axis]]
@@ -58,7 +59,7 @@ METRICS = {
                       "at time `at`, over p*",
 }
 REFERENCE_METRICS = ("l1_error", "interface_blip")
-_BODY_FIELDS = ("rho0", "ca", "thickness")
+_BODY_FIELDS = ("rho0", "ca", "c0", "thickness", "eos", "s", "gamma0")
 _SCALARS = tuple(f.name for f in dataclasses.fields(Config)
                  if f.name not in ("name", "projectile", "layers", "projectile_velocity", "target_velocity"))
 _STUDY_KEYS = {"case", "set", "sampling", "samples", "seed", "metrics", "reference_cells", "at", "at_from_contact"}
@@ -111,6 +112,10 @@ def apply(config, field, value):
         value = value.item()
     if "." in field:
         k, prop = _layer_index(config, field)
+        if prop == "c0":  # c0 = Ca^-1/2 (in units of the impact speed)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
+                raise ConfigError(f"axis {field!r}: c0 must be a number > 0, got {value!r}")
+            prop, value = "ca", float(value) ** -2
         if k is None:
             return dataclasses.replace(config, projectile=dataclasses.replace(config.projectile, **{prop: value}))
         layers = list(config.layers)

@@ -29,9 +29,12 @@ def test_the_known_views_are_every_preset_and_lesson_step_with_twins_and_the_com
                    for c in runs)
     twins = [cfg for k, (why, cfg) in known.items() if why == "twin"]
     # lesson 4's twin (the new term on) is test-case's own run: kept once, as a run;
-    # lesson 5's (the Riemann SPH beside the paper's) is a run of its own
-    assert [(c.name, c.method, c.t_end) for c in twins] == [("al-glass-al", "riemann", 0.45)]
-    assert sum(bool(s["settings"].get("side_by_side")) for s in LESSONS) == 2
+    # lesson 5's (the Riemann SPH beside the paper's) is a run of its own, and so is
+    # lesson 6's (the real stack on the linear law)
+    assert [(c.name, c.method, c.t_end) for c in twins] == [("al-glass-al", "riemann", 0.45)] * 2
+    assert [{b.eos for b in c.bodies} for c in twins] == [{"linear"}, {"linear"}]
+    assert {b.name for b in twins[1].bodies} == {"al2024", "pmma"}
+    assert sum(bool(s["settings"].get("side_by_side")) for s in LESSONS) == 3
     for name in solver.PRESETS:  # Compare's runs of the paper's cases
         assert ("gauges", solver.load_case(name)) in known
     assert len(known) <= 24  # bounded: the store pins no more than these
