@@ -23,6 +23,11 @@ A body may name a library ``material`` instead of giving ``rho0`` and ``ca``;
 they then follow from the top-level ``impact_speed`` (km/s, default 10) and
 ``reference_density`` (kg/m3, default the projectile material's density), by
 paper eq. 6. Explicit ``rho0``/``ca`` win over the material's.
+
+Each body's equation of state (solver.eos): ``eos = "linear"`` (the default,
+the paper's law) or ``eos = "mie-gruneisen"``, which needs ``s`` and ``gamma0``
+(a library material with a Hugoniot brings them). ``c0`` (in units of the
+impact speed) may stand for ``ca``: c0 = Ca^-1/2.
 """
 
 import tomllib
@@ -30,6 +35,7 @@ from dataclasses import fields
 from pathlib import Path
 
 from .config import Config, Layer
+from .eos import KINDS as EOS_KINDS
 from .errors import ConfigError
 from .materials import material
 
@@ -79,7 +85,7 @@ DESCRIPTIONS = {
     "st-carbon-st": "steel | carbon epoxy | steel, gauges A-C to t = 0.75 (Figs. 6-8)",
 }
 
-_BODY_KEYS = {"rho0", "ca", "name", "material"}
+_BODY_KEYS = {"rho0", "ca", "c0", "name", "material", "eos", "s", "gamma0"}
 _SCALARS = {f.name for f in fields(Config)} - {"projectile", "layers", "projectile_velocity",
                                                "target_velocity", "name"}
 _TOP_KEYS = _SCALARS | {"name", "projectile", "target", "impact_speed", "reference_density"}
@@ -104,21 +110,44 @@ def _body(table, where, length_key, materials_ctx):
     if length_key not in table:
         raise ConfigError(f"missing key {length_key!r} in {where}")
     values = dict(table)
+    eos = values.get("eos", "linear")
+    if eos not in EOS_KINDS:
+        raise ConfigError(f"{where}.eos must be one of {', '.join(EOS_KINDS)}, got {eos!r}")
+    if "c0" in values:
+        if "ca" in values:
+            raise ConfigError(f"{where}: give 'ca' or 'c0' (c0 = ca^-1/2), not both")
+        c0 = values.pop("c0")
+        if isinstance(c0, bool) or not isinstance(c0, (int, float)) or not c0 > 0:
+            raise ConfigError(f"{where}.c0 must be a number > 0 (c0 / u_impact), got {c0!r}")
+        values["ca"] = float(c0) ** -2
     if "material" in values:
         mat = material(values["material"])
-        rho0, ca = mat.nondim(materials_ctx["impact_speed"], materials_ctx["reference_density"])
-        values.setdefault("rho0", rho0)
-        values.setdefault("ca", ca)
+        for key, value in mat.body(materials_ctx["impact_speed"], materials_ctx["reference_density"], eos).items():
+            values.setdefault(key, value)
         values.setdefault("name", mat.key)
     for key in ("rho0", "ca"):
         if key not in values:
             raise ConfigError(f"missing key {key!r} in {where} (or give a library 'material')")
-    return Layer(values["rho0"], values["ca"], values[length_key], values.get("name", ""))
+    if eos == "mie-gruneisen":
+        for key in ("s", "gamma0"):
+            if key not in values:
+                raise ConfigError(f"{where}: eos = 'mie-gruneisen' needs {key!r} (or a library 'material' "
+                                  "with a Hugoniot)")
+    else:
+        for key in ("s", "gamma0"):
+            if key in values:
+                raise ConfigError(f"{where}.{key} belongs to eos = 'mie-gruneisen' (this body's eos is {eos!r})")
+    return Layer(values["rho0"], values["ca"], values[length_key], values.get("name", ""), eos,
+                 values.get("s", 0.0), values.get("gamma0", 0.0))
 
 
-def config_from_dict(data, name="custom"):
-    """Build a Config from a dict in the case-file layout (presets and TOML files)."""
+def config_from_dict(data, name="custom", eos=None):
+    """Build a Config from a dict in the case-file layout (presets and TOML files).
+    ``eos`` ("linear" or "mie-gruneisen"): every body's equation of state, whatever
+    the file says (``sph1d run --eos``)."""
     data = _table(data, "case")
+    if eos is not None:
+        data = _with_eos(data, eos)
     _only(data, _TOP_KEYS, "the top level")
     for key in _REQUIRED_TOP:
         if key not in data:
@@ -153,7 +182,25 @@ def config_from_dict(data, name="custom"):
     )
 
 
-def load_toml(path):
+def _with_eos(data, eos):
+    """The case-file dict with every body's ``eos`` set to ``eos`` (a linear law drops
+    s and gamma0)."""
+    def body(table):
+        if not isinstance(table, dict):
+            return table
+        out = {k: v for k, v in table.items() if eos != "linear" or k not in ("s", "gamma0")}
+        out["eos"] = eos
+        return out
+    out = dict(data)
+    if isinstance(data.get("projectile"), dict):
+        out["projectile"] = body(data["projectile"])
+    target = data.get("target")
+    if isinstance(target, dict) and isinstance(target.get("layers"), list):
+        out["target"] = {**target, "layers": [body(l) for l in target["layers"]]}
+    return out
+
+
+def load_toml(path, eos=None):
     """Read a TOML case file; every problem is one ConfigError line starting with the file name."""
     path = Path(path)
     try:
@@ -165,18 +212,19 @@ def load_toml(path):
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: not valid TOML: {exc}") from None
     try:
-        return config_from_dict(data, name=path.stem)
+        return config_from_dict(data, name=path.stem, eos=eos)
     except ConfigError as exc:
         raise ConfigError(f"{path}: {exc}") from None
 
 
-def load_case(name_or_path):
-    """A preset by name (see PRESETS) or a TOML case file by path -> Config."""
+def load_case(name_or_path, eos=None):
+    """A preset by name (see PRESETS) or a TOML case file by path -> Config; ``eos``
+    sets every body's equation of state (``config_from_dict``)."""
     if isinstance(name_or_path, str) and name_or_path in PRESETS:
-        return config_from_dict(PRESETS[name_or_path], name=name_or_path)
+        return config_from_dict(PRESETS[name_or_path], name=name_or_path, eos=eos)
     path = Path(name_or_path)
     if path.suffix == ".toml" or path.exists():
-        return load_toml(path)
+        return load_toml(path, eos=eos)
     raise ConfigError(f"no preset or case file named {str(name_or_path)!r}; presets: {', '.join(PRESETS)}")
 
 
