@@ -8,7 +8,9 @@ Prints:
   (cases/*.toml), both methods, and their ratio; the pressure blip at the layer-1|2
   interface behind the shock against the reference, both methods;
 - ns per pair on al-glass-al (n = 400, t_end = 0.75, best of 5), both methods and the
-  Riemann SPH's exact pair solver, with their ratio to the paper's loop.
+  Riemann SPH's exact pair solver, with their ratio to the paper's loop; and on
+  al-pmma-al (real materials, 7 km/s), each method on the linear law and on the
+  Mie-Gruneisen law, with their ratio.
 With --convergence, also the gauge L1 on al-glass-al for n = 100 ... 3200 (dt scaled
 with 1/n, the reference 16,000 cells per length) and each method's slope, written to
 docs/convergence.csv and drawn by ``python -m figures.methods`` (docs/convergence.png).
@@ -81,6 +83,18 @@ def speed():
         ns = best.wall_time / best.pairs * 1e9
         base = base or ns
         print(f"  {label:<32} {best.wall_time:6.3f} s  {ns:6.1f} ns per pair  {ns / base:4.2f}x")
+    real = str(ROOT / "cases" / "al-pmma-al.toml")
+    print("\nns per pair, al-pmma-al (cases/al-pmma-al.toml, 7 km/s), n = 400, t_end = 0.5: the same bodies on the "
+          "linear law and on their Hugoniots (best of 5, this process)")
+    for method in METHODS:
+        times = {}
+        for eos in ("linear", "mie-gruneisen"):
+            c = dataclasses.replace(solver.load_case(real, eos=eos), method=method)
+            solver.simulate(dataclasses.replace(c, t_end=0.01))  # compiled
+            best = min((solver.simulate(c, keep_frames=False) for _ in range(5)), key=lambda r: r.wall_time)
+            times[eos] = best.wall_time / best.pairs * 1e9
+        print(f"  {method:<8} linear {times['linear']:6.1f} ns per pair, Mie-Gruneisen {times['mie-gruneisen']:6.1f}"
+              f"  ({times['mie-gruneisen'] / times['linear']:.2f}x)")
 
 
 def convergence():

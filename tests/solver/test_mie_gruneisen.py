@@ -15,7 +15,7 @@ import pytest
 import solver
 from solver import Config, ConfigError, Layer, SimulationError, config_from_dict, simulate
 from solver.eos import LINEAR, MIE_GRUNEISEN, Law, state
-from solver.exact import Side, star_state
+from solver.exact import Side, impact_state, star_state
 from solver.materials import MATERIALS
 from solver.readouts import measure
 
@@ -218,3 +218,24 @@ def test_a_compression_past_the_hugoniots_limit_stops_with_an_explanation():
     with pytest.raises(SimulationError, match="end of its Hugoniot") as err:
         simulate(cfg)
     assert err.value.cause == "compression" and "impact speed" in str(err.value)
+
+
+def test_the_cli_runs_a_real_stack_and_switches_its_law(tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+    case = Path(__file__).resolve().parents[2] / "cases" / "al-pmma-al.toml"
+    real = solver.load_case(case)
+    assert {b.eos for b in real.bodies} == {"mie-gruneisen"}
+    linear = solver.load_case(case, eos="linear")
+    assert {b.eos for b in linear.bodies} == {"linear"}
+    assert _gpa(impact_state(real).p, 7.0) == pytest.approx(97.58, abs=0.01)
+    assert _gpa(impact_state(linear).p, 7.0) == pytest.approx(71.72, abs=0.01)
+    out = subprocess.run([sys.executable, "-m", "solver", "run", str(case), "--eos", "linear", "--t-end", "0.05",
+                          "--n-per-length", "100", "--dt", "4e-4", "--gauges-csv", str(tmp_path / "g.csv")],
+                         capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    assert "total energy drift" in out.stdout and (tmp_path / "g.csv").read_text().startswith("t,A,B,C")
+    bad = subprocess.run([sys.executable, "-m", "solver", "run", "test-case", "--eos", "mie-gruneisen"],
+                         capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "needs 's'" in bad.stderr
