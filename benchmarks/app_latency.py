@@ -13,7 +13,7 @@ release of the alpha_rho slider sends it):
 - frames the page draws per second in the first playback of the page, and of a run
   after a move (the browser plays it: requestAnimationFrame);
 - navigation -> first frame of the page.
-Run: python benchmarks/app_latency.py [--moves 10] [--viewport 1280x720]
+Run: python benchmarks/app_latency.py [--moves 10] [--viewport 1280x720] [--query Q]
 """
 
 import argparse
@@ -52,6 +52,9 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--moves", type=int, default=10)
     parser.add_argument("--viewport", default="1280x720")
+    parser.add_argument("--query", default="", help="the page's URL query, e.g. the real materials: "
+                        "impact_speed=7&material_projectile=al2024&material_layer1=al2024&material_layer2=pmma"
+                        "&material_layer3=al2024")
     args = parser.parse_args()
     width, height = map(int, args.viewport.split("x"))
     server_cpus, browser_cpus = split_cpus()
@@ -66,7 +69,7 @@ def main():
             page.on("websocket", lambda ws: ws.on("framereceived", lambda f: frames.append(
                 (time.perf_counter(), len(f), isinstance(f, str) and f.startswith('{"msgid"')))))
             t0 = time.perf_counter()
-            page.goto(f"http://127.0.0.1:{port}/explorer")
+            page.goto(f"http://127.0.0.1:{port}/explorer" + (f"?{args.query}" if args.query else ""))
             page.wait_for_function(FIRST_FRAME, polling="raf", timeout=60000)
             first = time.perf_counter() - t0
             page.wait_for_function("() => window.__sph1d !== undefined", timeout=60000)
