@@ -303,7 +303,7 @@ export function render({ model, view }) {
 
   function begin(msg) {
     const m = msg.meta, before = runs.main
-    const run = {id: msg.run, meta: m, n: m.n, frames: 0, done: false, ended: false, firsts: new Set(),
+    const run = {id: msg.run, meta: m, n: m.n, frames: 0, done: false, ended: false, got: new Map(), whole: 0,
                  t: new Float64Array(m.frames),
                  f: {}, g: {n: 0, cols: {}}, constant: m.materials ? constant(m) : {}, queue: Promise.resolve()}
     runs[msg.role] = run
@@ -366,12 +366,13 @@ export function render({ model, view }) {
     })
   }
 
-  // What the page has of each run, counted as messages arrive: it asks for the rest when a
-  // run it shows is incomplete and nothing has come for ASK_MS (app.runs.RunControl.resume)
+  // What the page has of each run, counted as messages arrive (its chunks by first frame, the
+  // frames it has from 0 without a gap, the end): it asks for the rest when a run it shows is
+  // incomplete and nothing has come for ASK_MS (app.runs.RunControl.resume)
   const ASK_MS = 1500
   let heard = performance.now(), asked = 0, attached = false
   function have() {
-    return Object.fromEntries(ROLES.map((r) => [r, runs[r] ? [runs[r].id, runs[r].firsts.size, runs[r].ended] : null]))
+    return Object.fromEntries(ROLES.map((r) => [r, runs[r] ? [runs[r].id, runs[r].whole, runs[r].ended] : null]))
   }
   const asking = setInterval(() => {
     if (!bar.isConnected) {  // not drawn yet, or removed for good (then this view stops asking)
@@ -414,8 +415,9 @@ export function render({ model, view }) {
     if (msg.kind === "run" && !(run && run.id === msg.run && msg.resent)) run = begin(msg)
     if (!run || run.id !== msg.run) return  // a run this page no longer shows
     for (const c of msg.chunks || []) {
-      if (run.firsts.has(c.header.first)) continue  // sent again after an ask: already here
-      run.firsts.add(c.header.first)
+      if (run.got.has(c.header.first)) continue  // sent again after an ask: already here
+      run.got.set(c.header.first, c.header.count)
+      while (run.got.has(run.whole)) run.whole += run.got.get(run.whole)  // frames from 0 without a gap
       chunk(msg.role, run, c)
     }
     if (msg.done && !run.ended) {

@@ -19,8 +19,8 @@ Messages to the page (``send``), once it has said hello:
   no longer shown; ``file``: an export to download.
 From the page: ``hello`` (which runs it already has: a page built with its first
 run in ``initial`` gets only what is newer), ``have`` (a run it shows is incomplete
-and nothing has come for 1.5 s: per role the run's id, how many of its chunks it
-has and whether it has the end; app.runs.RunControl.resume sends the rest), the
+and nothing has come for 1.5 s: per role the run's id, how many of its frames it
+has from the first without a gap and whether it has the end; app.runs.RunControl.resume sends the rest), the
 playhead when it rests (``time``, ``playing``: the profiles export and the URL use
 it) and ``export`` requests.
 """
@@ -114,7 +114,8 @@ def _count(v):
 
 
 def _have(value):
-    """The page's ``have``, checked: role -> (run id, chunks it has, whether it has the end)."""
+    """The page's ``have``, checked: role -> (run id, frames it has from 0 without a gap,
+    whether it has the end)."""
     out = {}
     for role, entry in (value.items() if isinstance(value, dict) else ()):
         if isinstance(entry, list) and len(entry) == 3 and _count(entry[0]) and _count(entry[1]) \

@@ -229,8 +229,9 @@ class RunControl:
         self.flush()
 
     def resume(self, have):
-        """The page says what it has of each role's run (``Player``'s ``have``: (id, chunks,
-        has the end), or None): whatever of the shown run it lacks is sent again. Delivery
+        """The page says what it has of each role's run (``Player``'s ``have``: (id, the
+        frames it has from the first without a gap, has the end), or None): the shown
+        run's chunks from the first it lacks on, and its end, are sent again. Delivery
         is end to end: a flush or a message lost anywhere between a worker and the page
         (a toolkit's race, the network) costs the page an ask, not the run."""
         again = False
@@ -243,11 +244,15 @@ class RunControl:
                     r.pending, r.shown = [r.shown], None
                     again = True
                 continue
-            _, chunks, ended = entry
-            if chunks < r.sent or (r.done_sent and not ended):
-                log.warning("the page lacked %d of the %d chunks of run %s%s: sent again", r.sent - chunks,
+            _, frames, ended = entry
+            chunks = r.shown.chunks
+            whole = 0  # the chunks the page has in full, from the first on
+            while whole < r.sent and chunks[whole].header["first"] + chunks[whole].header["count"] <= frames:
+                whole += 1
+            if whole < r.sent or (r.done_sent and not ended):
+                log.warning("the page lacked %d of the %d chunks of run %s%s: sent again", r.sent - whole,
                             r.sent, r.shown.run_id, " and its end" if r.done_sent and not ended else "")
-                r.sent, r.done_sent, r.resend = min(chunks, r.sent), False, True
+                r.sent, r.done_sent, r.resend = whole, False, True
                 again = True
         if again:
             self.flush()

@@ -273,33 +273,32 @@ def test_the_x_t_diagram_rasterises_every_particle_at_every_frame(shown):
 
 
 def test_a_page_that_lost_a_message_asks_and_gets_the_rest_once(shown):
-    """Delivery is end to end: a message lost on its way (here: the page drops the second)
-    is sent again when the page says what it has, and nothing it has is sent twice."""
+    """Delivery is end to end: what the page lacks (here: all but the first chunk and the
+    end, as if those messages were lost on the way) is sent again when the page says what
+    it has, from the first chunk it lacks on; and nothing when it lacks nothing."""
     e, page = shown(preset="test-case", alpha_rho=0.37)
-    taken, lost = page._take, []
-
-    def lossy(msg):
-        if msg.get("kind") == "chunk" and not lost:
-            lost.append(msg)
-            return
-        taken(msg)
-
-    e.player._send_msg = lossy
-    e.runs.wait()
-    run = page.runs["main"]
-    rec = e.runs.shown("main")
-    assert lost and len(run["chunks"]) < len(rec.chunks)  # it lacks what the lost message carried
-    have = {"main": [run["id"], len(run["chunks"]), run["done"] is not None], "twin": None, "ref": None}
-    e.player._handle_msg({"have": have})
-    assert len(run["chunks"]) == len(rec.chunks) and run["done"] is not None
-    _close_to(page.frames(), solver.simulate(e.config()).frames)
-    resent = page.messages[-1]
-    assert resent["kind"] == "chunk" and resent["resent"] is True
-    # asked again with everything there: nothing is sent
+    page.wait()
+    run, rec = page.runs["main"], e.runs.shown("main")
+    assert len(rec.chunks) >= 2  # the first chunk holds the first 8 frames (app.records.FIRST_FRAMES)
+    first = run["chunks"][0]
+    run["chunks"], run["done"] = [first], None  # the rest lost on the way
     before = len(page.messages)
-    e.player._handle_msg({"have": {"main": [run["id"], len(run["chunks"]), True], "twin": None, "ref": None}})
+    e.player._handle_msg({"have": {"main": [run["id"], first.header["count"], False], "twin": None, "ref": None}})
+    resent = page.messages[before:]
+    assert [m["kind"] for m in resent] == ["chunk"] and resent[0]["resent"] is True
+    assert [c["header"]["first"] for c in resent[0]["chunks"]] == [c.header["first"] for c in rec.chunks[1:]]
+    assert run["done"] is not None
+    _close_to(page.frames(), solver.simulate(e.config()).frames)
+    # asked again with everything there: nothing is sent
+    n_frames = sum(c.header["count"] for c in rec.chunks)
+    before = len(page.messages)
+    e.player._handle_msg({"have": {"main": [run["id"], n_frames, True], "twin": None, "ref": None}})
     assert len(page.messages) == before
+    # a page that lacks the run itself gets it whole, as a new run
+    e.player._handle_msg({"have": {"main": None, "twin": None, "ref": None}})
+    assert page.messages[before]["kind"] == "run" and page.messages[before]["run"] == run["id"]
     # a crafted ask is ignored, not an error
+    before = len(page.messages)
     e.player._handle_msg({"have": {"main": ["x", -1, "yes"]}})
     e.player._handle_msg({"have": 7})
     assert len(page.messages) == before

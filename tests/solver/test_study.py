@@ -140,7 +140,7 @@ def _study(text, tmp_path):
     ('[study]\ncase = "test-case"\nset = { colour = 1 }\n[[axis]]\nfield = "gap"\nvalues = [0.0]\n', "unknown field 'colour'"),
     ('[study]\ncase = "test-case"\nset = { t_end = -1 }\n[[axis]]\nfield = "gap"\nvalues = [0.0]\n', "t_end"),
     ('[study]\ncase = "test-case"\n[[axis]]\nfield = "layer7.ca"\nvalues = [1.0]\n', "layers 1 to 3"),
-    ('[study]\ncase = "test-case"\n[[axis]]\nfield = "layer1.colour"\nvalues = [1.0]\n', "rho0, ca, thickness"),
+    ('[study]\ncase = "test-case"\n[[axis]]\nfield = "layer1.colour"\nvalues = [1.0]\n', "rho0, ca, c0, thickness"),
     ('[study]\ncase = "test-case"\n[[axis]]\nfield = "layer2.rho0"\nvalues = [-1.0]\n', "layer2.rho0 = -1.0: target.layers"),
     ('[study]\ncase = "test-case"\nsampling = "lhs"\nsamples = 5\n[[axis]]\nfield = "gap"\nlow = 0.0\n', "missing high"),
     ('[study]\ncase = "test-case"\nmetrics = ["l1_error"]\n[[axis]]\nfield = "gap"\nvalues = [0.0]\n', "reference_cells"),

@@ -123,7 +123,7 @@ async def student(base_url, name, values, every, query="", timeout=60.0, wait_la
     runs_seen = {initial} if initial else set()
     # what it has of its newest run (chunks by first frame, the end), and when it last
     # heard: it asks for the rest as the page's player does (app/player.js, ASK_MS)
-    have = {"run": initial, "firsts": set(), "ended": bool(initial), "heard": time.perf_counter()}
+    have = {"run": initial, "got": {}, "ended": bool(initial), "heard": time.perf_counter()}
 
     async def read():
         while True:
@@ -142,9 +142,11 @@ async def student(base_url, name, values, every, query="", timeout=60.0, wait_la
                 kind, run = data.get("kind"), data.get("run")
                 have["heard"] = time.perf_counter()
                 if kind == "run" and run != have["run"] and not data.get("resent"):
-                    have.update(run=run, firsts=set(), ended=False)
+                    have.update(run=run, got={}, ended=False)
                 if run == have["run"]:
-                    have["firsts"].update(c.get("header", {}).get("first") for c in data.get("chunks", []))
+                    for c in data.get("chunks", []):
+                        h = c.get("header", {})
+                        have["got"][h.get("first")] = h.get("count", 0)
                     have["ended"] = have["ended"] or isinstance(data.get("done"), dict)
                 if kind == "run" and run not in runs_seen:
                     runs_seen.add(run)
@@ -172,8 +174,11 @@ async def student(base_url, name, values, every, query="", timeout=60.0, wait_la
             if have["run"] is not None and not have["ended"] and time.perf_counter() - have["heard"] > ASK_S:
                 have["heard"] = time.perf_counter()
                 st.asks += 1
+                whole = 0  # frames from the first without a gap, as the player counts them
+                while whole in have["got"]:
+                    whole += have["got"][whole]
                 await _patch(v.channel[0], _event(player, {"have": {
-                    "main": [have["run"], len(have["firsts"]), False], "twin": None, "ref": None}}))
+                    "main": [have["run"], whole, False], "twin": None, "ref": None}}))
 
     reader = asyncio.ensure_future(read())
     asker = asyncio.ensure_future(ask())
