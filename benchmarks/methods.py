@@ -10,7 +10,9 @@ Prints:
 - ns per pair on al-glass-al (n = 400, t_end = 0.75, best of 5), both methods and the
   Riemann SPH's exact pair solver, with their ratio to the paper's loop; and on
   al-pmma-al (real materials, 7 km/s), each method on the linear law and on the
-  Mie-Gruneisen law, with their ratio.
+  Mie-Gruneisen law, with their ratio; the gauge L1 of real stacks (al/cu/al and
+  al/pmma/al at 7 km/s) against the Mie-Gruneisen Godunov reference, and its
+  convergence on al/pmma/al (``--real``: these alone).
 With --convergence, also the gauge L1 on al-glass-al for n = 100 ... 3200 (dt scaled
 with 1/n, the reference 16,000 cells per length) and each method's slope, written to
 docs/convergence.csv and drawn by ``python -m figures.methods`` (docs/convergence.png).
@@ -97,6 +99,43 @@ def speed():
               f"  ({times['mie-gruneisen'] / times['linear']:.2f}x)")
 
 
+def real_stack(middle):
+    """An Al 2024 | middle | Al 2024 stack hit by Al 2024 at 7 km/s, every body on its Hugoniot."""
+    body = lambda key: {"material": key, "eos": "mie-gruneisen", "thickness": 0.2}  # noqa: E731
+    return solver.config_from_dict({
+        "alpha_rho": 0.3, "gap": 0.0, "n_per_length": 400, "t_end": 0.5, "impact_speed": 7.0,
+        "projectile": {"material": "al2024", "eos": "mie-gruneisen", "length": 0.5, "velocity": 0.5},
+        "target": {"velocity": -0.5, "layers": [body("al2024"), body(middle), body("al2024")]}},
+        name=f"al/{middle}/al")
+
+
+def real_errors():
+    """Gauge L1 against the Mie-Gruneisen Godunov reference (solver.reference_real), n = 400,
+    and its convergence on al/pmma/al, n = 100 ... 800 (reference 8,000 cells per length)."""
+    print("\nreal stacks at 7 km/s: gauge L1 against the Mie-Gruneisen reference (4,000 cells), n = 400")
+    for middle in ("copper", "pmma"):
+        cfg = real_stack(middle)
+        ref = reference(cfg, 4000)
+        text = []
+        for m in METHODS:
+            l1 = gauge_l1(solver.simulate(dataclasses.replace(cfg, method=m), keep_frames=False), ref)
+            text.append(f"{m} " + " / ".join(f"{v:.4f}" for v in l1.values()))
+        print(f"  {cfg.name:<12} " + "   ".join(text))
+    cfg = real_stack("pmma")
+    ref = reference(cfg, 8000)
+    rows = []
+    for n in (100, 200, 400, 800):
+        c = dataclasses.replace(cfg, n_per_length=n, dt=cfg.dt * 400 / n)
+        rows.append([n] + [float(np.mean(list(gauge_l1(solver.simulate(dataclasses.replace(c, method=m),
+                                                                      keep_frames=False), ref).values())))
+                           for m in METHODS])
+    data = np.array(rows)
+    for k, m in enumerate(METHODS, 1):
+        slope = np.polyfit(np.log(data[:, 0]), np.log(data[:, k]), 1)[0]
+        print(f"  al/pmma/al convergence, {m}: mean L1 " + ", ".join(f"{v:.4f}" for v in data[:, k])
+              + f" at n = 100 ... 800: slope {slope:.2f}")
+
+
 def convergence():
     cfg = solver.load_case("al-glass-al")
     ref = reference(cfg, 16000)
@@ -122,11 +161,17 @@ def convergence():
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--convergence", action="store_true")
+    parser.add_argument("--real", action="store_true", help="only the real-material figures (faster)")
     args = parser.parse_args()
+    if args.real:
+        speed()
+        real_errors()
+        return
     started = time.perf_counter()
     plateaus()
     gauge_errors()
     speed()
+    real_errors()
     if args.convergence:
         convergence()
     print(f"\n({time.perf_counter() - started:.0f} s)")

@@ -16,7 +16,9 @@ face, so layer interfaces stay sharp. Free ends have p = 0. The
 projectile/target contact is a pair of faces: apart (or pulled into tension)
 each is a free surface; when they meet they become one face. Time step
 dt = cfl min(dx/c). Gauges sit in the cells that contain the SPH gauges'
-initial positions, so both record the same Lagrangian points.
+initial positions, so both record the same Lagrangian points. A stack with a
+Mie-Gruneisen body runs the same scheme with the energy equation
+(solver.reference_real, first order).
 """
 
 import math
@@ -25,6 +27,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._jit import jit
+from .eos import KINDS, EosParams, pressure
+from .errors import SimulationError
+from .reference_real import advance_real
 from .setup import initial_particles
 
 
@@ -226,6 +231,13 @@ def reference(config, cells_per_length=4000, times=None, cfl=0.5, contact="free"
     xa = edges[0][-1]
     xf[n_proj] = edges[1][0]
     m, rho0, c, body = map(np.concatenate, (ms, r0s, cs, bodies))
+    real = any(b.eos != "linear" for b in config.bodies)
+    if real:  # solver.reference_real: the same scheme with the energy equation
+        law = np.concatenate([np.full(mk.size, KINDS[b.eos], dtype=np.int64) for mk, b in zip(ms, config.bodies)])
+        s_k = np.concatenate([np.full(mk.size, b.s) for mk, b in zip(ms, config.bodies)])
+        g_k = np.concatenate([np.full(mk.size, b.gamma0) for mk, b in zip(ms, config.bodies)])
+        c0 = c.copy()
+        p_now, c_now = np.zeros(m.size), c.copy()
     tau = 1.0 / rho0
     u = np.where(body == 0, config.projectile_velocity, config.target_velocity).astype(float)
     centres = np.concatenate(xs)
@@ -238,14 +250,24 @@ def reference(config, cells_per_length=4000, times=None, cfl=0.5, contact="free"
     times = np.asarray(times, dtype=float)
     gauge_t = [np.zeros(1)]
     gauge_u = [u[gauge_cells][None, :].copy()]
+    en = 0.5 * u * u  # total specific energy (the real law's scheme): e = 0 at rest
     out = {"x": [], "rho": [], "p": [], "u": []}
     t, closed = 0.0, config.gap == 0.0
     buf_t, buf_u = np.empty(4096), np.empty((4096, gauge_cells.size))
     for stop in times:
         while t < stop - 1e-14:
-            t, closed, xa, k = _advance(xf, xa, tau, u, m, rho0, c, body, order == 2, n_proj, closed,
-                                        contact == "bonded",
-                                        t, float(stop), cfl, gauge_cells, buf_t, buf_u)
+            if real:
+                t, closed, xa, k, bad = advance_real(xf, xa, tau, u, en, m, law, rho0, c0, s_k, g_k, n_proj, closed,
+                                                     contact == "bonded", t, float(stop), cfl, gauge_cells,
+                                                     buf_t, buf_u, p_now, c_now)
+                if bad >= 0:
+                    raise SimulationError(f"reference: cell {bad} compressed to the end of its Hugoniot at "
+                                          f"t = {t:.4g}", t=t, step=0, particle=int(bad), x=math.nan,
+                                          layer=str(config.bodies[body[bad]].name), cause="compression")
+            else:
+                t, closed, xa, k = _advance(xf, xa, tau, u, m, rho0, c, body, order == 2, n_proj, closed,
+                                            contact == "bonded",
+                                            t, float(stop), cfl, gauge_cells, buf_t, buf_u)
             gauge_t.append(buf_t[:k].copy())
             gauge_u.append(buf_u[:k].copy())
         right = xf[1:].copy()
@@ -253,7 +275,11 @@ def reference(config, cells_per_length=4000, times=None, cfl=0.5, contact="free"
         rho = 1.0 / tau
         out["x"].append(0.5 * (xf[:-1] + right))
         out["rho"].append(rho.copy())
-        out["p"].append(c * c * (rho - rho0))
+        if real:
+            params = EosParams(law, rho0, c0, s_k, g_k)
+            out["p"].append(pressure(params, rho, en - 0.5 * u * u))
+        else:
+            out["p"].append(c * c * (rho - rho0))
         out["u"].append(u.copy())
     gt, gu = np.concatenate(gauge_t), np.concatenate(gauge_u)
     return ReferenceResult(gt, gu, config.gauge_names, times, out["x"], out["rho"], out["p"], out["u"],

@@ -239,3 +239,30 @@ def test_the_cli_runs_a_real_stack_and_switches_its_law(tmp_path):
     bad = subprocess.run([sys.executable, "-m", "solver", "run", "test-case", "--eos", "mie-gruneisen"],
                          capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "needs 's'" in bad.stderr
+
+
+# ----- the Godunov reference of a real stack ------------------------------------------------
+def test_the_reference_of_a_real_body_reaches_the_hugoniot_and_keeps_energy():
+    from solver.reference import reference
+    al = _body("al2024", 7.0, 0.5)
+    cfg = Config(projectile=al, layers=(al,), t_end=0.2, n_per_length=400, frame_dt=0.05)
+    ref = reference(cfg, 4000)
+    x, rho, p, u = ref.profile_at(0.2)
+    want = impact_state(cfg).p
+    assert np.median(p[(x > 0.53) & (x < 0.62)]) == pytest.approx(want, rel=1e-5)
+    assert np.median(u[(x > 0.53) & (x < 0.62)]) == pytest.approx(0.0, abs=1e-6)
+
+
+@pytest.mark.parametrize("middle", ["pmma", "copper"])
+def test_sph_gauges_against_the_real_reference(middle):
+    """The gauges of both methods against the Mie-Gruneisen Godunov reference (4,000 cells
+    per length), n = 400: the Riemann SPH's mean L1 below 0.004 (measured 0.0025-0.0031 on
+    al/pmma/al), the paper's below 0.006."""
+    from solver.metrics import gauge_l1
+    from solver.reference import reference
+    cfg = _stack(middle, "al2024")
+    ref = reference(cfg, 4000)
+    for method, bound in (("riemann", 0.004), ("paper", 0.006)):
+        l1 = gauge_l1(simulate(dataclasses.replace(cfg, method=method), keep_frames=False), ref)
+        print(f"al2024/{middle}/al2024, {method}: gauge L1 " + " / ".join(f"{v:.4f}" for v in l1.values()))
+        assert np.mean(list(l1.values())) < bound
