@@ -20,7 +20,8 @@ from bokeh.models import (ColorBar, ColumnDataSource, HoverTool, Legend, LegendI
 from bokeh.palettes import RdBu11
 from bokeh.plotting import figure
 
-from solver.exact import impact_state
+from solver.eos import LIMIT
+from solver.exact import Side, impact_state
 from solver.export import material_labels
 
 PALETTE = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf")
@@ -46,14 +47,24 @@ def axis_ranges(config):
     p_star = impact_state(config).p
     p_lo, p_hi = -0.6 * p_star, 2.2 * p_star
     bodies = config.bodies
-    rho_lo = min(min(b.rho0 + p_lo * b.ca for b in bodies), min(b.rho0 for b in bodies) * 0.8)
-    rho_hi = max(b.rho0 + p_hi * b.ca for b in bodies)
+    rho_lo = min(min(_density_at(b, p_lo) for b in bodies), min(b.rho0 for b in bodies) * 0.8)
+    rho_hi = max(_density_at(b, p_hi) for b in bodies)
     v = (config.projectile_velocity, config.target_velocity)
     u_lo, u_hi = min(v) - 0.15 * abs(v[0] - v[1]), max(v) + 0.15 * abs(v[0] - v[1])
     edges = config.interfaces()
     return {"x": (edges[0] - 0.05, edges[-1] + 0.05),
             "rho": (max(0.0, rho_lo), rho_hi), "p": (p_lo, p_hi), "u": (u_lo, u_hi),
             "t": (0.0, config.t_end)}
+
+
+def _density_at(body, p):
+    """The density of ``body`` at pressure p, by one wave from rest (its law: the linear
+    law's rho0 + p Ca, a real body's Hugoniot or isentrope); past a real law's reach, its
+    end."""
+    try:
+        return Side.of(body).rho_at(p)
+    except ValueError:
+        return body.rho0 / (1.0 - LIMIT / body.s) if p > 0 and body.s > 0 else 0.0
 
 
 #: the Bokeh level of what the playhead moves: its own canvas layer (see the docstring)

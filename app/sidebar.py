@@ -15,7 +15,10 @@ from solver.materials import MATERIALS
 
 from .bodies import BODIES, BODY_TITLES
 from .controls import Controls
+from .lessons import LESSONS
 from .player import Exports
+
+_NUMBERS = {4: "Four", 5: "Five", 6: "Six", 7: "Seven", 8: "Eight"}
 
 SIDEBAR_WIDTH = 320
 FIGURE_HEIGHT = 245
@@ -132,8 +135,8 @@ def control_spec(explorer):
             {"name": "previous", "label": "◀ back", "tip": "the previous lesson step"},
             {"name": "next", "label": "next ▶", "primary": True,
              "tip": "the next lesson step: sets the controls and the URL"}]},
-        {"kind": "note", "html": "Five steps through the physics, each with a caption above the plots and its "
-                                 "own URL: click <em>next</em>."}]}
+        {"kind": "note", "html": f"{_NUMBERS[len(LESSONS)]} steps through the physics, each with a caption above "
+                                 "the plots and its own URL: click <em>next</em>."}]}
     method = {"title": None, "items": [
         _select(explorer, "preset", "case (paper presets)", TIPS["preset"]),
         {"kind": "text", "name": "describe"},
