@@ -61,7 +61,7 @@ def build_parser():
     run.add_argument("--n-per-length", type=_int, help="particles per unit length")
     run.add_argument("--t-end", type=_float, help="end time")
     run.add_argument("--dt", type=_float, help="fixed time step")
-    run.add_argument("--cfl", action="store_true", help="CFL time step (eq. 19) instead of a fixed dt")
+    run.add_argument("--cfl", action="store_true", help="CFL steps (eq. 19 at each particle's signal speed, every step) instead of a fixed dt")
     run.add_argument("--kernel", help="gaussian, cubic, quartic, quadratic, truncated_gaussian")
     run.add_argument("--eos", choices=("linear", "mie-gruneisen"),
                      help="every body's equation of state (mie-gruneisen: library materials with a Hugoniot, "

@@ -103,7 +103,8 @@ class Config:
     rates_riemann.py), which ignores alpha_rho, alpha_u and beta_u.
 
     Time stepping: ``time_step = "fixed"`` uses ``dt`` (paper: 1e-4);
-    ``"cfl"`` uses dt = omega min h/(c + 1) (eq. 19), recomputed every frame.
+    ``"cfl"`` takes a step every step from eq. 19 at each particle's present signal
+    speed (rates.signal_dt; the Riemann SPH also across each neighbour gap).
     Neighbours: ``"cutoff"`` sums pairs with |x_ij| < cutoff h_ij (Gaussian;
     the compact kernels use their support), ``"all"`` sums every pair.
     Output: a frame every ``frame_dt``; gauges after every step.

@@ -212,14 +212,23 @@ def _isentrope_table(law, points=4001):
 
 class StoredEnergy:
     """The energy the bodies of a Config store reversibly (``Law.e_isentrope``), so that
-    the heat the shocks leave is the internal energy less it."""
+    the heat the shocks leave is the internal energy less it. ``body``: each particle's
+    body (the bodies are contiguous runs of particles, in order); the linear-law bodies
+    are summed in one pass (every frame of a run asks)."""
 
-    def __init__(self, config):
-        self.laws = [b.law for b in config.bodies]
+    def __init__(self, config, body, m, rho0, c0):
+        edges = np.searchsorted(body, np.arange(len(config.bodies) + 1))
+        self.real = [(slice(edges[k], edges[k + 1]), b.law) for k, b in enumerate(config.bodies)
+                     if b.eos != "linear"]
+        linear = np.ones(body.size, bool)
+        for part, _ in self.real:
+            linear[part] = False
+        self.linear, self.m_lin = linear, m[linear]
+        self.rho0_lin, self.c2m_lin = rho0[linear], m[linear] * c0[linear] ** 2
 
     def energy(self, body, m, rho):
-        total = 0.0
-        for k, law in enumerate(self.laws):
-            mask = body == k
-            total += float(np.dot(m[mask], law.e_isentrope(rho[mask])))
+        r = self.rho0_lin / rho[self.linear]
+        total = float(np.dot(self.c2m_lin, r - 1.0 - np.log(r)))
+        for part, law in self.real:
+            total += float(np.dot(m[part], law.e_isentrope(rho[part])))
         return total

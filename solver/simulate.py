@@ -122,7 +122,7 @@ def simulate(config, on_frame=None, should_stop=None, keep_frames=True, pair_loo
 
     frames, gauge_t, gauge_u = [], [np.zeros(1)], [parts.u[gi][None, :].copy()]
     diag = {k: [] for k in DIAGNOSTICS}
-    stored = eos.StoredEnergy(config)
+    stored = eos.StoredEnergy(config, parts.body, m, parts.rho0, parts.c)
 
     def snapshot(t, step, new_t, new_u):
         return Frame(t, step, x.copy(), rho.copy(), eos.pressure(law, rho, e), u.copy(), h.copy(), new_t, new_u,
