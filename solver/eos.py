@@ -59,10 +59,6 @@ class EosParams:
     s: np.ndarray
     gamma0: np.ndarray
 
-    @property
-    def any_mie_gruneisen(self):
-        return bool(np.any(self.kind == MIE_GRUNEISEN))
-
 
 @inline_jit
 def state(kind, rho, e, rho0, c0, s, g0):
@@ -114,13 +110,6 @@ def pressure(params, rho, e):
     state_into(params.kind, np.asarray(rho, float), np.asarray(e, float), params.rho0, params.c0,
                params.s, params.gamma0, p, c)
     return p
-
-
-def sound_speed(params, rho, e):
-    p, c = np.empty_like(rho), np.empty_like(rho)
-    state_into(params.kind, np.asarray(rho, float), np.asarray(e, float), params.rho0, params.c0,
-               params.s, params.gamma0, p, c)
-    return c
 
 
 # ----- the same law for one material, in NumPy (exact solutions, readouts, p-u plane) -----

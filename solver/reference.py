@@ -29,7 +29,7 @@ import numpy as np
 from ._jit import jit
 from .eos import KINDS, EosParams, pressure
 from .errors import SimulationError
-from .reference_real import advance_real
+from .reference_real import advance_real, move_faces, record_gauges
 from .setup import initial_particles
 
 
@@ -161,18 +161,9 @@ def _advance(xf, xa, tau, u, m, rho0, c, body, second_order, contact, closed, bo
             right = ua if i == contact - 1 else us[i + 1]
             tau[i] += dt / m[i] * (right - us[i])
             u[i] -= dt / m[i] * (ps[i + 1] - ps[i])
-        for f in range(n + 1):
-            xf[f] += dt * us[f]
-        xa += dt * ua
-        if contact > 0 and not closed and xa >= xf[contact]:
-            closed = True  # the gap closed: one face from now on
-            xa = xf[contact] = 0.5 * (xa + xf[contact])
-        if closed:
-            xa = xf[contact]
+        xa, closed = move_faces(xf, xa, us, ua, dt, contact, closed)
         t += dt
-        gauge_t[k] = t
-        for g in range(gauge_cells.shape[0]):
-            gauge_u[k, g] = u[gauge_cells[g]]
+        record_gauges(k, t, u, gauge_cells, gauge_t, gauge_u)
         k += 1
     return t, closed, xa, k
 

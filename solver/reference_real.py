@@ -86,20 +86,34 @@ def advance_real(xf, xa, tau, u, en, m, law, rho0, c0, s, g0, contact, closed, b
             tau[i] += h * (right - us[i])
             u[i] -= h * (ps[i + 1] - ps[i])
             en[i] -= h * (ps[i + 1] * right - ps[i] * us[i])
-        for f in range(n + 1):
-            xf[f] += dt * us[f]
-        xa += dt * ua
-        if contact > 0 and not closed and xa >= xf[contact]:
-            closed = True
-            xa = xf[contact] = 0.5 * (xa + xf[contact])
-        if closed:
-            xa = xf[contact]
+        xa, closed = move_faces(xf, xa, us, ua, dt, contact, closed)
         t += dt
-        gauge_t[k] = t
-        for g in range(gauge_cells.shape[0]):
-            gauge_u[k, g] = u[gauge_cells[g]]
+        record_gauges(k, t, u, gauge_cells, gauge_t, gauge_u)
         k += 1
     return t, closed, xa, k, -1
+
+
+@jit
+def move_faces(xf, xa, us, ua, dt, contact, closed):
+    """The faces drift with their velocities (the projectile's end xa with ``ua``); a gap
+    that has closed makes the contact one face from then on. Returns (xa, closed)."""
+    for f in range(xf.shape[0]):
+        xf[f] += dt * us[f]
+    xa += dt * ua
+    if contact > 0 and not closed and xa >= xf[contact]:
+        closed = True  # the gap closed: one face from now on
+        xa = xf[contact] = 0.5 * (xa + xf[contact])
+    if closed:
+        xa = xf[contact]
+    return xa, closed
+
+
+@jit
+def record_gauges(k, t, u, gauge_cells, gauge_t, gauge_u):
+    """Sample k of the gauges: the time and each gauge cell's velocity."""
+    gauge_t[k] = t
+    for g in range(gauge_cells.shape[0]):
+        gauge_u[k, g] = u[gauge_cells[g]]
 
 
 @jit
