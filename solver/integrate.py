@@ -113,15 +113,11 @@ def _make_advance(rates):
         elapsed = 0.0
         for s in range(n_steps):
             start = first and s == 0
-            half = 0.0 if start else 0.5 * dt_prev
-            for i in range(n):
-                rho[i] = rho_h[i] + half * drho[i]
-                u[i] = u_h[i] + half * du[i]
-                h[i] = h_h[i] + half * dh[i]
-                e[i] = e_h[i] + half * de[i]
             if start:  # the full-step values are the initial ones (18a-b)
                 for i in range(n):
                     rho[i], u[i], h[i], e[i] = rho_h[i], u_h[i], h_h[i], e_h[i]
+            else:
+                full_step(rho_h, u_h, h_h, e_h, drho, du, dh, de, dt_prev, rho, u, h, e)
             bad = state_into(law, rho, e, rho0, c0, s0, g0, p, c)
             if bad >= 0:
                 return COMPRESSED, s, bad, pairs, dt_prev
@@ -177,9 +173,6 @@ def advance_riemann(x, rho, u_h, h, e_h, du, de, u, e, p, c, m, m_rho, f, body, 
         for i in range(n):
             u[i] = u_h[i] + half * du[i]
             e[i] = e_h[i] + half * de[i]
-        if start:
-            for i in range(n):
-                u[i], e[i] = u_h[i], e_h[i]
         done, bad = riemann_rates_into(work, x, u, h, e, m, m_rho, f, body, group, law, rho0, c0, s0, g0,
                                        kind, solver, cutoff, all_pairs, variable_h, eta, rho, p, c, du, de)
         pairs += done
