@@ -127,22 +127,22 @@ class Law:
     def mie_gruneisen(self):
         return self.kind == "mie-gruneisen"
 
+    def state(self, rho, e=0.0):
+        """(p, c) at densities ``rho`` and energies ``e`` (broadcast): the compiled
+        ``state`` of the solver's own runs, so both read one law."""
+        rho, e = np.broadcast_arrays(np.asarray(rho, float), np.asarray(e, float))
+        n = rho.size
+        p, c = np.empty(n), np.empty(n)
+        state_into(np.full(n, KINDS[self.kind], dtype=np.int64), np.ascontiguousarray(rho).reshape(n),
+                   np.ascontiguousarray(e).reshape(n), np.full(n, self.rho0), np.full(n, self.c0),
+                   np.full(n, self.s), np.full(n, self.gamma0), p, c)
+        return p.reshape(rho.shape), c.reshape(rho.shape)
+
     def p(self, rho, e=0.0):
-        rho = np.asarray(rho, float)
-        if not self.mie_gruneisen:
-            return self.c0 ** 2 * (rho - self.rho0)
-        x = 1.0 - self.rho0 / rho
-        return self.p_hugoniot_x(x) + self.gamma0 * self.rho0 * (e - self.e_hugoniot_x(x))
+        return self.state(rho, e)[0]
 
     def c(self, rho, e=0.0):
-        rho = np.asarray(rho, float)
-        if not self.mie_gruneisen:
-            return np.full_like(rho, self.c0)
-        k, x, g = self.rho0 * self.c0 ** 2, 1.0 - self.rho0 / rho, self.gamma0
-        ph = self.p_hugoniot_x(x)
-        dph = np.where(x > 0, k * (1 + self.s * x) / (1 - self.s * np.maximum(x, 0)) ** 3, k)
-        c2 = self.rho0 / rho ** 2 * (dph * (1 - 0.5 * g * x) - 0.5 * g * ph + g * self.p(rho, e))
-        return np.sqrt(np.maximum(c2, C2_FLOOR * self.c0 ** 2))
+        return self.state(rho, e)[1]
 
     def p_hugoniot_x(self, x):
         x = np.asarray(x, float)
