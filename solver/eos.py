@@ -130,6 +130,9 @@ class Law:
     def state(self, rho, e=0.0):
         """(p, c) at densities ``rho`` and energies ``e`` (broadcast): the compiled
         ``state`` of the solver's own runs, so both read one law."""
+        if np.ndim(rho) == 0 and np.ndim(e) == 0:  # one state (the exact solvers' loops): no arrays
+            p, c, _ = state(KINDS[self.kind], float(rho), float(e), self.rho0, self.c0, self.s, self.gamma0)
+            return np.float64(p), np.float64(c)
         rho, e = np.broadcast_arrays(np.asarray(rho, float), np.asarray(e, float))
         n = rho.size
         p, c = np.empty(n), np.empty(n)
@@ -174,7 +177,7 @@ class Law:
 
 
 @lru_cache(maxsize=64)
-def _isentrope_table(law, points=4001):
+def _isentrope_table(law, points=401):
     """(x, e) along the isentrope of ``law`` from x = -2 (rho = rho0/3) to 0.98 of
     the Hugoniot's limit x = 1/s: RK4 from x = 0 each way (step 1e-3 or finer; the
     energy is smooth, so the interpolation between points is good to ~1e-9 of c0^2)."""

@@ -99,7 +99,7 @@ class _RealWaves:
       RK4 from the state down to rho_k/4 (``ISENTROPE_POINTS``) and interpolated
       by a cubic spline in p."""
 
-    ISENTROPE_POINTS = 3001
+    ISENTROPE_POINTS = 241
 
     def __init__(self, law, rho, e):
         self.law, self.rho, self.e = law, rho, e

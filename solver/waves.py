@@ -27,6 +27,7 @@ the non-dimensional units of PHYSICS.md ("Scales").
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -97,8 +98,11 @@ def _contact_time(config):
     return config.gap / (config.projectile_velocity - config.target_velocity) if config.gap > 0 else 0.0
 
 
+@lru_cache(maxsize=64)
 def crossings(config):
-    """The lead shock's crossings in order: the impact, each interface, the free surface."""
+    """The lead shock's crossings in order: the impact, each interface, the free surface
+    (a tuple, kept per Config: the readouts, the p-u plane and the gauge arrivals of one
+    run all ask, and a real body's waves cost a few ms each)."""
     bodies = config.bodies
     edges = config.interfaces()
     x_contact = edges[2] if config.gap > 0 else edges[1]
@@ -130,7 +134,7 @@ def crossings(config):
             out.append(Crossing("free surface", t, x, k, -1, prev.p, prev.u, prev.rho_ahead, 0.0, u_free,
                                 behind.rho_at(0.0), math.nan, "rarefaction", 0.0, math.nan, prev.e_ahead,
                                 math.nan, behind.e_at(0.0)))
-    return out
+    return tuple(out)
 
 
 def gauge_arrivals(config):
