@@ -51,6 +51,7 @@ class Controls(JSComponent):
     texts = param.Dict(default={}, doc="name -> HTML of a text block")
     dark = param.Boolean(default=False, doc="the page's dark theme (the inputs' colours)")
     acked = param.Dict(default={}, doc="name -> the number of the page's last message taken for it")
+    locked = param.String(default="", doc="why every control is locked (a class follows its teacher); '': not")
 
     live_ms = param.Integer(default=LIVE_MS, doc="the least time between two values of a dragged slider")
 
@@ -122,6 +123,11 @@ class Controls(JSComponent):
         return None
 
     def _take(self, data):
+        if self.locked:  # the page shows the lock; a message sent anyway is refused
+            if self._refuse:
+                self._refuse(self.locked)
+            self.param.trigger("values")
+            return
         if "click" in data:
             action = self._clicks.get(data["click"]) if isinstance(data["click"], str) else None
             if action is not None:
@@ -189,6 +195,9 @@ button { font: inherit; padding: 6px 14px; border-radius: 4px; cursor: pointer;
   border: 1px solid rgba(128, 128, 128, 0.6); background: rgba(128, 128, 128, 0.1); color: inherit; }
 button.primary { background: var(--design-primary-color, #0072b5); border-color: transparent; color: #fff; }
 :disabled, .disabled { opacity: 0.55; cursor: not-allowed; }
+.locked { margin: 2px 0 4px; padding: 6px 10px; border-radius: 4px; font-weight: 600;
+  background: rgba(230, 159, 0, 0.18); border: 1px solid rgba(230, 159, 0, 0.7); }
+.locked[hidden] { display: none; }
 .text, .note { padding: 2px 10px; font-size: 12px; }
 .sph1d-text-lesson_caption { font-size: 13px; line-height: 1.45; }
 .sph1d-text-lesson_caption:empty { display: none; }

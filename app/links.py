@@ -43,9 +43,18 @@ class Links(param.Parameterized):
                 self.restart()
 
     # ----- URL ----------------------------------------------------------
-    def query(self):
-        """The page's address query: every setting (round-trips through apply_query)."""
+    def settings_query(self):
+        """Every setting as a URL query (round-trips through apply_query)."""
         return urlencode(query.encode(self, self.URL_PARAMS))
+
+    def query(self):
+        """The page's address query: its settings, and what ``extra_query`` adds."""
+        extra = self.extra_query()
+        return self.settings_query() + ("&" + urlencode(extra) if extra else "")
+
+    def extra_query(self):
+        """Keys of the page's address that are not settings ({}: none)."""
+        return {}
 
     def apply_query(self, args):
         """Apply URL query values; refused ones are reported and the defaults kept.

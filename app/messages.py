@@ -11,14 +11,19 @@ To the page (``Player.send``; built here, by app.runs, app.session and app.playe
   again after the page said what it lacks;
 - ``status``: a line for the status bar; ``clear``: a role no longer shown;
 - ``url``: the page's query; ``readouts``: the wave readouts' HTML; ``file``: an export
-  to download (``name``, ``text``).
+  to download (``name``, ``text``);
+- ``clock``: a following page's playhead, the teacher's (``t``, ``playing``, ``speed``;
+  app.class_link).
 
 From the page (``Player._handle_msg``):
 - ``hello``: per role the id of the run it already has (or null);
 - ``have``: per role [run id, frames it has from the first without a gap, has the end],
   when a run it shows is incomplete and nothing has come for a while
   (app.runs.RunControl.resume sends the rest);
-- ``export``: what to export, with ``time``, the playhead.
+- ``export``: what to export, with ``time``, the playhead;
+- ``clock``: the teacher's page's playhead ({``t``, ``playing``, ``speed``}), sent when
+  it plays, pauses, is scrubbed, stepped or sped, or a new run begins (its Player's
+  ``lead``).
 """
 
 #: the runs a page shows: its own, the one beside it, the Godunov reference
@@ -61,3 +66,8 @@ def readouts(html):
 
 def file(name, text):
     return {"kind": "file", "name": name, "text": text}
+
+
+def clock(state):
+    """A following page's playhead: the teacher's, now (app.classroom.Class.clock_now)."""
+    return {"kind": "clock", "t": float(state["t"]), "playing": bool(state["playing"]), "speed": state["speed"]}

@@ -63,6 +63,8 @@ class Player(JSComponent):
         "a link's moment (set by the server from the URL's time=): the page shows its run there, paused; "
         "0: none"))
     playing = param.Boolean(default=True, doc="whether the page plays (set by the page when it rests)")
+    follow = param.Boolean(default=False, doc="the page follows a teacher's playhead: its bar is locked")
+    lead = param.Boolean(default=False, doc="the page leads a class: it says every move of its playhead")
 
     _esm = bundle("decode.js", "clock.js", "draw.js", "runs.js", "player.js")
     _stylesheets = ["""
@@ -83,12 +85,16 @@ button.play { min-width: 84px; background: var(--design-primary-color, #0072b5);
 .progress { width: 90px; }
 .sph1d-status { font-size: 12px; padding: 0 4px; min-height: 16px; white-space: nowrap; overflow: hidden;
   text-overflow: ellipsis; }
+.sph1d-follow { font-size: 12px; font-weight: 600; padding: 2px 4px; color: #b06f00; }
+.sph1d-follow[hidden] { display: none; }
+button:disabled, input:disabled { opacity: 0.5; cursor: not-allowed; }
 dialog { border: 1px solid rgba(128, 128, 128, 0.6); border-radius: 6px; padding: 10px 18px; }
 """]
 
-    def __init__(self, on_hello=None, on_export=None, on_have=None, **params):
+    def __init__(self, on_hello=None, on_export=None, on_have=None, on_clock=None, **params):
         super().__init__(**params)
         self._on_hello, self._on_export, self._on_have = on_hello, on_export, on_have
+        self._on_clock = on_clock
         self.ready = False  # the page has rendered the bar and said hello
         self.sent = {"messages": 0, "bytes": 0}
 
@@ -114,6 +120,13 @@ dialog { border: 1px solid rgba(128, 128, 128, 0.6); border-radius: 6px; padding
             if self.ready and self._on_have is not None:
                 self._on_have(_have(data["have"]))
             return
+        if "clock" in data:
+            c = data["clock"]
+            if self.lead and self._on_clock is not None and isinstance(c, dict) and _finite(c.get("t")) \
+                    and (c.get("speed") is None or _finite(c.get("speed"))):
+                self._on_clock(float(c["t"]), c.get("playing") is True,
+                               None if c.get("speed") is None else float(c["speed"]))
+            return
         t = data.get("time")
         if isinstance(t, (int, float)) and not isinstance(t, bool) and t == t and abs(t) < 1e6:
             self.param.update(time=float(t), playing=bool(data.get("playing", False)))
@@ -123,6 +136,10 @@ dialog { border: 1px solid rgba(128, 128, 128, 0.6); border-radius: 6px; padding
             if out is not None:
                 name, text = out
                 self.send(messages.file(name, text))
+
+
+def _finite(v):
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and v == v and abs(v) < 1e6
 
 
 def _count(v):

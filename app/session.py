@@ -24,6 +24,7 @@ from solver.export import gauges_csv, material_labels, profiles_csv
 from solver.simulate import body_names
 
 from . import figures, messages, wire
+from .class_link import CLASS_KEYS, ClassLink
 from .links import Links
 from .player import Player, initial
 from .readouts_view import beside_html, conservation_html, readouts_html
@@ -77,11 +78,13 @@ class Explorer(Links, Settings):
         self._view = None  # (config, colors, labels, layers) the figures are set up for
         self._cfg = None  # the Config of the run on show
         self.live = self.player = None  # the figures and the bar, built once the parameters are set
+        self.class_link = ClassLink(self)  # the class it leads, follows or is not in
         super().__init__(**params)
         cfg = self.safe_config() or solver.load_case(self.preset)
         ranges = figures.axis_ranges(cfg)
         self.live = Figures(cfg, ranges, self.show_reference, self.side_by_side, self.param.compare_cases.objects)
         self.player = Player(on_hello=self._on_hello, on_export=self.export, on_have=lambda h: self.runs.resume(h),
+                             on_clock=self.class_link.clock,
                              time=float(self.time), moment=float(self.time),
                              targets=self.live.targets(), sizing_mode="stretch_width", margin=(0, 4))
         self.live.on_targets = lambda: setattr(self.player, "targets", self.live.targets())
@@ -168,6 +171,7 @@ class Explorer(Links, Settings):
         self._show_twin(cfg)
         self._show_reference(cfg)
         self.reference_text = ""
+        self.class_link.moved()
 
     def _show_twin(self, cfg):
         self.live.set_twin_visible(self.side_by_side)
@@ -192,7 +196,7 @@ class Explorer(Links, Settings):
         self.live.set_reference_visible(self.show_reference)
         if self._started and not self._batch and self._cfg is not None:
             self._show_reference(self._cfg)
-            self._send_url()
+            self.send_url()
 
     @param.depends("side_by_side", "twin", watch=True)
     def _on_side_by_side(self):
@@ -203,10 +207,29 @@ class Explorer(Links, Settings):
             self._restart_due = True
         elif self._started and self._cfg is not None:
             self._show_twin(self._cfg)
-            self._send_url()
+            self.send_url()
 
-    def _send_url(self):
+    def send_url(self):
         self.player.send(messages.url(self.query()))
+        self.class_link.moved()
+
+    # ----- a class (app.class_link) -----------------------------------------------
+    def apply_query(self, args, own=True):
+        """A URL's query (app.links.Links.apply_query); its class keys join or open a
+        class (``own``: the page's own URL, not a class's settings)."""
+        args = dict(args)
+        wish = {k: args.pop(k) for k in CLASS_KEYS if k in args}
+        errors = super().apply_query(args)
+        if own and wish:
+            self.class_link.ask(wish)
+        return errors
+
+    @classmethod
+    def takes_query(cls, args):
+        return super().takes_query({k: v for k, v in args.items() if k not in CLASS_KEYS})
+
+    def extra_query(self):
+        return self.class_link.extra_query()
 
     def _meta(self, role, rec):
         """What the page needs to draw ``rec`` (app.messages: a run's ``meta``)."""
@@ -240,6 +263,7 @@ class Explorer(Links, Settings):
                 if rec.status == "failed":
                     self.fail(rec.error)
             self._reference_errors()
+            self.class_link.ran(rec)
             return {"text": text, "status": rec.status, "readouts": self.readouts, "timing": _timing(rec)}
         if role == "ref":
             self._reference_errors()
@@ -293,7 +317,7 @@ class Explorer(Links, Settings):
             self._show_readouts(rec)
             self.player.send(messages.readouts(self.readouts))
         if self._started:
-            self._send_url()
+            self.send_url()
 
     def _page_left(self):
         """True once the browser that showed the page has closed its websocket."""
@@ -306,6 +330,7 @@ class Explorer(Links, Settings):
     def _on_hello(self, have):
         self.start()
         self.runs.hello(have)
+        self.class_link.hello()
 
     def take_query(self, args):
         """A built page's visitor's URL query (app.serving.pool): applied as ``apply_query``
@@ -388,6 +413,7 @@ class Explorer(Links, Settings):
     def close(self):
         """Stop this session's threads (idempotent)."""
         self._closed = True
+        self.class_link.close()
         self.runs.close()
         self.compare_runner.close()
         self.study.close()

@@ -15,6 +15,7 @@ from solver import DESCRIPTIONS, load_case
 from solver.materials import MATERIALS
 
 from .bodies import BODIES, BODY_TITLES
+from .class_box import ClassBox
 from .controls import Controls
 from .lessons import LESSONS
 from .player import Exports
@@ -199,8 +200,10 @@ def controls(explorer):
                     clicks={"previous": explorer.previous_lesson, "next": explorer.next_lesson},
                     dark=pn.config.theme == "dark", sizing_mode="stretch_width", margin=(4, 0),
                     css_classes=["sph1d-form-pane"])
+    box = ClassBox(on_msg=explorer.class_link.take, sizing_mode="stretch_width", margin=(4, 0))
+    explorer.class_link.attach(box, form)
     return pn.Column(
-        form, pn.pane.Markdown("**Export** (PNG: toolbar of each plot)", margin=(8, 10, 0, 10)),
+        box, form, pn.pane.Markdown("**Export** (PNG: toolbar of each plot)", margin=(8, 10, 0, 10)),
         Exports(sizing_mode="stretch_width"), sizing_mode="stretch_width", css_classes=["sph1d-controls"])
 
 

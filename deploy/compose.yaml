@@ -1,6 +1,7 @@
 # sph1d on several containers: two explorer replicas behind nginx (least connections,
 # websocket affinity by cookie: app/cluster.py). One replica per core or machine;
-# to add one, add a service with the next address and regenerate nginx.conf:
+# to add one, add a service with the next address and SPH1D_REPLICA (k/N: its place,
+# which names the classes it holds) and regenerate nginx.conf:
 #   python -m app.serving.cluster --nginx-config --backend 172.28.0.11:5006 --backend 172.28.0.12:5006 \
 #       --listen 80 > deploy/nginx.conf
 # Run from the repository's top folder:
@@ -26,11 +27,19 @@ x-replica: &replica
 services:
   app1:
     <<: *replica
+    environment:  # (the anchor's, and its place: a class's pages come to the replica of its code)
+      SPH1D_ORIGIN: "${SPH1D_ORIGIN:-localhost:8080}"
+      SPH1D_SERVE_FLAGS: "--use-xheaders"
+      SPH1D_REPLICA: "0/2"
     networks:
       sph1d:
         ipv4_address: 172.28.0.11
   app2:
     <<: *replica
+    environment:  # (the anchor's, and its place: a class's pages come to the replica of its code)
+      SPH1D_ORIGIN: "${SPH1D_ORIGIN:-localhost:8080}"
+      SPH1D_SERVE_FLAGS: "--use-xheaders"
+      SPH1D_REPLICA: "1/2"
     networks:
       sph1d:
         ipv4_address: 172.28.0.12

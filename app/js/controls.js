@@ -1,5 +1,7 @@
 // The sidebar's form (app/controls.py): one element, its values from the server, its
-// changes sent back as messages; a section named in ``disabled`` is hidden.
+// changes sent back as messages; a section named in ``disabled`` is hidden; while
+// ``locked`` (a class follows its teacher) every input and button is off and a banner
+// above them says why.
 export function render({ model }) {
   const form = document.createElement("div")
   form.className = "sph1d-form" + (model.dark ? " dark" : "")
@@ -20,6 +22,10 @@ export function render({ model }) {
     return t
   }
   const shown = (c, v) => c.integer ? String(Math.round(Number(v))) : Number(v).toFixed(c.digits)
+  const buttons = []  // the form's buttons (locked with the inputs)
+  const banner = make("div", "locked")
+  banner.setAttribute("role", "status")
+  form.appendChild(banner)
   const sent = {}
   const send = (name, value, live = false) => {
     sent[name] = (sent[name] || 0) + 1
@@ -37,6 +43,7 @@ export function render({ model }) {
         button.title = b.tip
         button.addEventListener("click", () => model.send_msg({click: b.name}))
         row.appendChild(button)
+        buttons.push(button)
       }
       return row
     }
@@ -130,15 +137,20 @@ export function render({ model }) {
     for (const [k, v] of Object.entries(model.values)) if (controls[k] && settled(k)) controls[k].set(v)
   }
   const disabled = () => {
-    const off = new Set(model.disabled)
-    for (const [k, c] of Object.entries(controls)) for (const i of c.inputs) i.disabled = off.has(k)
+    const off = new Set(model.disabled), locked = !!model.locked
+    for (const [k, c] of Object.entries(controls)) for (const i of c.inputs) i.disabled = locked || off.has(k)
+    for (const b of buttons) b.disabled = locked
     for (const [k, d] of Object.entries(sections)) d.hidden = off.has(k)
+    banner.textContent = model.locked || ""
+    banner.hidden = !locked
+    form.classList.toggle("is-locked", locked)
   }
   const texts = () => { for (const [k, v] of Object.entries(model.texts)) if (blocks[k]) blocks[k].innerHTML = v }
   values(); disabled(); texts()
   model.on("values", values)
   model.on("acked", values)
   model.on("disabled", disabled)
+  model.on("locked", disabled)
   model.on("texts", texts)
   return form
 }

@@ -5,7 +5,10 @@
 // The server sends each run once, as it is computed: a "run" message with what the page
 // needs to draw it and its first chunks, then more chunks, then "done" (app/messages.py).
 // A requestAnimationFrame loop moves the playhead and writes the frame under it into the
-// figures' data sources with {sync: false}: nothing goes back to the server while a run plays.
+// figures' data sources with {sync: false}: nothing goes back to the server while a run plays,
+// except on a teacher's page (the Player's ``lead``), which says each move of its playhead
+// (play, pause, scrub, step, speed, a new run) for the class to follow; a following page
+// (``follow``) takes them as "clock" messages, its bar locked.
 
 import { inflate } from "./decode.js"
 import { Clock, frameAt } from "./clock.js"
@@ -32,8 +35,23 @@ export function render({ model, view }) {
     play.classList.toggle("on", on)
     if (on) kick()
     else if (tell) report()
+    lead()
   }})
+  // a teacher's page: its playhead's every move to the server (a dragged scrub bar at most
+  // every LEAD_MS, and where it was let go)
+  const LEAD_MS = 100
+  let led = 0, leadTimer = null
+  function lead(now = true) {
+    if (!model.lead) return
+    if (!now) {
+      if (leadTimer === null) leadTimer = setTimeout(() => { leadTimer = null; lead() }, Math.max(0, LEAD_MS - (performance.now() - led)))
+      return
+    }
+    led = performance.now()
+    model.send_msg({clock: {t: clock.t, playing: clock.playing, speed: clock.speed}})
+  }
   const book = new Runs(inflate, {begin, decoded, done: finished, note, file: download, url: address, readouts,
+                                  clock: follow,
                                   status: (role, text) => { if (role === "main") status.textContent = text }})
   const runs = book.runs
   window.__sph1d = {draws: () => draws, events, state: () => ({t: clock.t, playing: clock.playing, speed: clock.speed,
@@ -59,7 +77,11 @@ export function render({ model, view }) {
   const play = button("▶ play", "play or pause (space)", "play", () => clock.toggle(runs.main))
   button("◀", "one frame back (←)", "back", () => step(-1))
   button("▶", "one frame forward (→)", "fwd", () => step(1))
-  button("⟲ restart", "play from t = 0", "again", () => { clock.t = 0; clock.setPlaying(true) })
+  button("⟲ restart", "play from t = 0", "again", () => {
+    clock.t = 0
+    if (clock.playing) lead()
+    clock.setPlaying(true)
+  })
   const speeds = make("div", "speeds")
   speeds.setAttribute("role", "radiogroup")
   speeds.title = "playback speed: " + Object.entries(model.speeds).map(([k, v]) => `${k} ${v}`).join(", ") +
@@ -68,18 +90,22 @@ export function render({ model, view }) {
     const b = make("button", name === "normal" ? "on" : "", name)
     b.dataset.speed = name
     b.addEventListener("click", () => {
-      clock.speed = model.speeds[name]
-      for (const x of speedButtons) x.classList.toggle("on", x === b)
+      setSpeed(model.speeds[name])
+      lead()
     })
     speeds.appendChild(b)
     return b
   })
   row.appendChild(speeds)
+  function setSpeed(value) {
+    clock.speed = value
+    for (const x of speedButtons) x.classList.toggle("on", model.speeds[x.dataset.speed] === value)
+  }
   const scrub = make("input", "scrub")
   Object.assign(scrub, {type: "range", min: 0, max: 1, step: "any", value: 0})
   scrub.setAttribute("aria-label", "time: drag to see any computed frame")
-  scrub.addEventListener("input", () => { clock.seek(Number(scrub.value)); dirty = true; kick() })
-  scrub.addEventListener("change", () => report())
+  scrub.addEventListener("input", () => { clock.seek(Number(scrub.value)); dirty = true; kick(); lead(false) })
+  scrub.addEventListener("change", () => { report(); lead() })
   row.appendChild(scrub)
   const time = make("span", "sph1d-time", fmt(clock.t))
   row.appendChild(time)
@@ -91,6 +117,18 @@ export function render({ model, view }) {
   bar.appendChild(row)
   const status = make("div", "sph1d-status", "")
   bar.appendChild(status)
+  // a following page: its bar locked, and it says whose playhead it shows
+  const followNote = make("div", "sph1d-follow", "▶ the teacher's playhead: play, pause and scrub follow the teacher")
+  bar.insertBefore(followNote, row)
+  function locks() {
+    for (const b of row.querySelectorAll("button")) if (!b.classList.contains("help")) b.disabled = model.follow
+    scrub.disabled = model.follow
+    followNote.hidden = !model.follow
+    bar.classList.toggle("following", model.follow)
+  }
+  locks()
+  model.on("follow", locks)
+  model.on("lead", () => lead())
   const help = make("dialog", "sph1d-help")
   help.innerHTML = model.help_html + '<form method="dialog"><button>close</button></form>'
   bar.appendChild(help)
@@ -164,6 +202,7 @@ export function render({ model, view }) {
     dirty = true
     kick()
     report()
+    lead()
   }
   document.addEventListener("keydown", (e) => {
     const name = KEYS[e.key]
@@ -172,6 +211,7 @@ export function render({ model, view }) {
     const tag = (target && target.tagName) || ""
     if (["INPUT", "TEXTAREA", "SELECT"].includes(tag) || (target && target.isContentEditable)) return
     e.preventDefault()
+    if (model.follow && name !== "help") return  // the teacher's playhead
     if (name === "space") clock.toggle(runs.main)
     else if (name === "right") step(1)
     else if (name === "left") step(-1)
@@ -221,6 +261,16 @@ export function render({ model, view }) {
     progress.value = 0
     if (run.meta.query != null) address(run.meta.query)
     if (!clock.playing) report()  // resting on a moment (a link's): it stays in the address
+    lead()
+  }
+  function follow(msg) {  // the teacher's playhead (a "clock" message)
+    if (typeof msg.speed === "number" && msg.speed > 0) setSpeed(msg.speed)
+    clock.t = msg.t
+    clock.setPlaying(!!msg.playing, false)
+    clock.last = null
+    dirty = true
+    kick()
+    report()
   }
   function decoded(role, run, header) {
     if (role === "main" && shown === -1) draw()  // a new run's first frame at once, not a frame later

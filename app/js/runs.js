@@ -16,11 +16,11 @@ const nothing = () => {}
 export class Runs {
   // ``inflate(bytes) -> Promise<ArrayBuffer>``; hooks, each optional: begin(role, run,
   // before, msg), decoded(role, run, header), done(role, run, done), status(role, text),
-  // clear(role), url(query), readouts(html), file(name, text), note(what, run id)
+  // clear(role), url(query), readouts(html), file(name, text), clock(msg), note(what, run id)
   constructor(inflate, hooks = {}) {
     this.inflate = inflate
     this.hooks = {begin: nothing, decoded: nothing, done: nothing, status: nothing, clear: nothing, url: nothing,
-                  readouts: nothing, file: nothing, note: nothing, ...hooks}
+                  readouts: nothing, file: nothing, clock: nothing, note: nothing, ...hooks}
     this.runs = {main: null, twin: null, ref: null}
     this.heard = -Infinity  // when the last message came (ms)
     this.asked = -Infinity  // when the page last asked for what it lacks
@@ -51,6 +51,7 @@ export class Runs {
     if (msg.kind === "clear") { this.runs[msg.role] = null; h.clear(msg.role); return }
     if (msg.kind === "url") { h.url(msg.query); return }
     if (msg.kind === "readouts") { h.readouts(msg.html); return }
+    if (msg.kind === "clock") { h.clock(msg); return }
     let run = this.runs[msg.role]
     if (msg.kind === "run" && !(run && run.id === msg.run && msg.resent)) run = this._begin(msg)
     if (!run || run.id !== msg.run) return  // a run this page no longer shows

@@ -14,6 +14,12 @@ nothing, and sends the big ones gzipped from copies made at start (``precompress
 one Wi-Fi: 31 MB, not 119). Each process keeps ``app.serving.pool.pages_per_process`` pages
 built ahead.
 
+A class (app.classroom) lives in one process: nginx sends a page whose address names a
+class (``?class=CODE``) to the process whose class it is, read off the code's first
+character (each process, started with ``SPH1D_REPLICA=i/N``, makes codes whose first
+character is its own), and the page's websocket follows its cookie there. So a class
+of 60 shares one process's runs, and a student cannot tell which process it landed on.
+
 Why not ``panel serve --num-procs N``: its children share one listening
 socket, so a page and its websocket land in different processes as often as
 not (holoviz/panel#6678), and every such visitor's page is built twice.
@@ -35,6 +41,7 @@ import time
 from pathlib import Path
 
 from . import pool
+from .replicas import first_letters
 from .server import await_liveness, free_port, serve_args, start_server, stop_server, wait_pool_full
 
 COOKIE = "sph1d_replica"
@@ -117,6 +124,7 @@ def nginx_config(backends, listen, run_dir=None, static=True, worker_user=None, 
     for the static files nginx serves itself. Static files from the apps (``static``
     False: another machine has them) are compressed on the fly, at the fastest level."""
     servers = "\n".join(f"    server {b} max_fails=2 fail_timeout=5s;" for b in backends)
+    classes = "\n".join(f'    "~*^[{first_letters(k, len(backends))}]" {b};' for k, b in enumerate(backends))
     sticky = "\n".join(f'    "~*^websocket:{b.replace(".", "[.]")}$" {b};' for b in backends)
     paths = ""
     if run_dir is not None:
@@ -190,11 +198,21 @@ http {{
     default sph1d;
 {sticky}
   }}
+  # a class's page goes to the process that holds the class: its code's first character
+  # (app.serving.replicas; replica k of N started with SPH1D_REPLICA=k/N)
+  map $arg_class $sph1d_class {{
+    default "";
+{classes}
+  }}
+  map $sph1d_class $sph1d_target {{
+    "" $sph1d_backend;
+    default $sph1d_class;
+  }}
   server {{
     {listen_line}
 {statics}
     location / {{
-      proxy_pass http://$sph1d_backend;
+      proxy_pass http://$sph1d_target;
 {proxy}
       add_header Set-Cookie "{COOKIE}=$upstream_addr; Path=/; HttpOnly; SameSite=Lax";
       error_page 502 504 = @pool;
@@ -257,8 +275,9 @@ def start_cluster(port, procs=None, address="127.0.0.1", origins=None, cpus=None
     pages = {} if "SPH1D_PAGE_POOL" in os.environ else {"SPH1D_PAGE_POOL": str(pool.pages_per_process(procs))}
     try:
         # all at once: each warms its kernels and stored runs (~10 s), in parallel
-        for p in ports:
-            started.append(start_server(p, cpus=cpus, origins=origins, wait=False, env=pages))
+        for k, p in enumerate(ports):
+            started.append(start_server(p, cpus=cpus, origins=origins, wait=False,
+                                        env={**pages, "SPH1D_REPLICA": f"{k}/{procs}"}))
         for proc in started:
             proc.wait_ready(timeout)
     except Exception:

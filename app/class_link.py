@@ -1,0 +1,284 @@
+"""A page's place in a class (app.classroom): it leads it, follows it, or explores.
+
+The Explorer owns one ClassLink and tells it four things: the URL's class keys
+(``ask``: ``class=CODE`` joins, ``teach=1`` opens a class), that its settings moved
+(``moved``: a teacher publishes them), that the teacher's playhead moved (``clock``,
+from the page's player) and that its run ended (``ran``: a student's values and
+plateau for the teacher's picture). The class tells the link what changed
+(``notify``, on the server's loop); the link applies it on its own page's next tick,
+all that is due at once: a follower whose teacher moved three sliders in a row
+applies the newest settings once, and the run store hands it the teacher's run.
+
+While a page follows, its controls and its playback bar are locked (the form says
+why), and the form refuses a value sent anyway. The page's box (app.class_box)
+shows the code, the buttons and, to the teacher, the class.
+"""
+
+import logging
+from urllib.parse import parse_qs
+
+import numpy as np
+
+from solver import ConfigError
+
+from . import messages
+from .classroom import CLASSES, GRACE_S, Refused
+from .serving.loop import next_tick
+
+log = logging.getLogger(__name__)
+
+#: the URL's keys of a class (not settings: app.links never sees them)
+CLASS_KEYS = ("class", "teach")
+#: the controls whose values the teacher's picture of the class can show
+PICTURED = ("alpha_rho", "gap", "impact_speed", "ca_layer2", "rho0_layer2", "n_per_length")
+BINS = 8
+LOCKED = "Following the teacher: your controls follow the teacher's. Click 'explore on my own' to change them."
+PAUSED = "The teacher has paused the class: everyone follows for now."
+
+_sweeping = []
+
+
+def _sweep_every(seconds=5.0):
+    """The process's classes swept on its event loop every ``seconds`` (once per process)."""
+    if _sweeping:
+        return
+    try:
+        from tornado.ioloop import PeriodicCallback
+        timer = PeriodicCallback(CLASSES.sweep, seconds * 1000)
+        timer.start()
+        _sweeping.append(timer)
+    except RuntimeError:  # no event loop (a test without a server): find() and open() sweep
+        pass
+
+
+def plateau(rec, gpa):
+    """The pressure plateau the run's shock leaves in its second layer (the glass of
+    st-glass-st), in GPa when ``gpa`` (GPa per unit) is known, else in the solver's units."""
+    if rec.readouts is None:
+        return None
+    states = [c.transmitted for c in rec.readouts.crossings if c.transmitted is not None]
+    into = [c.transmitted for c in rec.readouts.crossings if c.transmitted is not None and c.crossing.ahead == 2]
+    pick = (into or states[-1:] or [None])[0]
+    if pick is None:
+        return None
+    return float(pick.p * gpa) if gpa else float(pick.p)
+
+
+def histogram(values, lo, hi, bins=BINS):
+    """[[bin's label, count]] of ``values`` over [lo, hi] (a projector's bar chart)."""
+    values = np.asarray([v for v in values if v is not None and np.isfinite(v)], dtype=float)
+    if values.size == 0:
+        return []
+    if not (np.isfinite(lo) and np.isfinite(hi)) or hi <= lo:
+        lo, hi = float(values.min()), float(values.max())
+    if hi <= lo:
+        hi = lo + 1.0 if lo == 0 else lo * 1.001 + 1e-9
+    counts, edges = np.histogram(np.clip(values, lo, hi), bins=bins, range=(lo, hi))
+    digits = max(0, min(4, int(-np.floor(np.log10((hi - lo) / bins))) + 1))
+    return [[f"{a:.{digits}f}-{b:.{digits}f}", int(n)] for a, b, n in zip(edges[:-1], edges[1:], counts)]
+
+
+class ClassLink:
+    """The class of one Explorer (``explorer``: its settings, player, form and box)."""
+
+    def __init__(self, explorer):
+        self.ex = explorer
+        self.klass = None
+        self.role = ""  # "", "student" or "teacher"
+        self.box = None  # the page's ClassBox (app.class_box), once the page is built
+        self.form = None  # the page's Controls, whose lock this sets
+        self._due = set()
+        self._applying = False
+
+    # ----- from the Explorer ---------------------------------------------------------
+    def ask(self, wish):
+        """The URL's class keys: ``teach=1`` opens a class, ``class=CODE`` joins one; a
+        wrong or ended code is said in one line and the page stays a normal page."""
+        try:
+            if "class" in wish:
+                self.join(_text(wish["class"]))
+            elif _text(wish.get("teach", "")).lower() in ("1", "true", "yes", "on"):
+                self.teach()
+        except Refused as exc:
+            self.ex.warn(str(exc))
+
+    def teach(self):
+        self._drop()
+        self.klass = CLASSES.open(self, self.ex.settings_query())
+        self.role = "teacher"
+        _sweep_every()
+        log.info("class %s opened", self.klass.code)
+        self._show()
+
+    def join(self, code):
+        c = CLASSES.find(code)
+        self._drop()
+        self.klass, self.role = c, "student"
+        if c.join(self):
+            self._apply_state()
+            self.hello()
+        _sweep_every()
+        self._show()
+
+    def lead(self, token):
+        """The page's teacher link (its fragment, never in a URL the server sees)."""
+        c = self.klass
+        if c is None or not c.lead(self, token, CLASSES.now()):
+            self.ex.warn("this teacher link does not lead a class here: the page stays a normal page")
+            return
+        self.role = "teacher"
+        log.info("class %s: its teacher's page is back", c.code)
+        self._show()
+        self.moved()
+
+    def hello(self):
+        """The page's player is ready (its hello): a follower takes the teacher's playhead."""
+        if self.following():
+            self.ex.player.send(messages.clock(self.klass.clock_now(CLASSES.now())))
+
+    def moved(self):
+        """The page's settings changed: a teacher's go to the class."""
+        if self.role == "teacher" and not self._applying and self.klass is not None and not self.klass.ended:
+            self.klass.publish(self, self.ex.settings_query())
+
+    def clock(self, t, playing, speed):
+        if self.role == "teacher" and self.klass is not None and not self.klass.ended:
+            self.klass.publish_clock(self, t, playing, speed, CLASSES.now())
+
+    def ran(self, rec):
+        """A student's run ended: its values and plateau for the teacher's picture."""
+        if self.role != "student" or self.klass is None or self.klass.ended or rec.status != "done":
+            return
+        values = {k: float(getattr(self.ex, k)) for k in PICTURED}
+        try:
+            self.klass.report(self, values, plateau(rec, self.ex.gpa_per_unit(rec.config)))
+        except Refused:
+            pass
+
+    def following(self):
+        return self.role == "student" and self.klass is not None and self.klass.following(self)
+
+    def extra_query(self):
+        """What the page's address adds to its settings: the class it is in."""
+        return {"class": self.klass.code} if self.klass is not None and not self.klass.ended else {}
+
+    def attach(self, box, form):
+        """The page's ClassBox and Controls, once built: they show the class as it stands."""
+        self.box, self.form = box, form
+        self._show()
+
+    def close(self):
+        self._drop()
+
+    # ----- from the page's box ------------------------------------------------------
+    def take(self, data):
+        """A message from the page's ClassBox (checked: only a teacher's page changes
+        the class, and only what the class allows)."""
+        try:
+            if "lead" in data:
+                self.lead(data["lead"])
+            elif "follow" in data and self.role == "student":
+                self.klass.follow(self, data["follow"] is True)
+                if data["follow"] is True:
+                    self._apply_state()
+                    self.hello()
+                self._show()
+            elif "mode" in data and self.role == "teacher":
+                self.klass.set_mode(self, data["mode"])
+                self._show()
+            elif "gather" in data and self.role == "teacher":
+                self.klass.gather(self)
+                self._show()
+            elif "pick" in data and self.role == "teacher" and data["pick"] in PICTURED:
+                if self.box is not None:
+                    self.box.pick = data["pick"]
+                self._show()
+        except Refused as exc:
+            self.ex.warn(str(exc))
+
+    # ----- from the class -------------------------------------------------------------
+    def notify(self, what):
+        """The class changed for this page (on the server's loop): applied on its next tick."""
+        first = not self._due
+        self._due.add(what)
+        if not first:
+            return
+        doc = self.ex._doc
+        if doc is None or doc.session_context is None:  # no server (tests): at once
+            self._apply()
+        else:
+            next_tick(doc, self._apply)
+
+    def _apply(self):
+        due, self._due = self._due, set()
+        c = self.klass
+        if c is None:
+            return
+        if "ended" in due or c.ended:
+            self.ex.warn(f"class {c.code} has ended ({c.ended or 'closed'}): the page is yours again")
+            self.klass, self.role = None, ""
+            self._show()
+            self.ex.send_url()
+            return
+        if "state" in due and self.following():
+            self._apply_state()
+        if "clock" in due or "state" in due:
+            self.hello()
+        self._show()
+
+    def _apply_state(self):
+        self._applying = True
+        try:
+            self.ex.apply_query(parse_qs(self.klass.state), own=False)
+        finally:
+            self._applying = False
+
+    def _drop(self):
+        if self.klass is not None:
+            self.klass.leave(self, CLASSES.now())
+        self.klass, self.role = None, ""
+
+    def _show(self):
+        """The box, the form's lock and the player's follow mode as the class stands."""
+        c, follow = self.klass, self.following()
+        lock = (PAUSED if c.mode == "pause" else LOCKED) if follow else ""
+        if self.form is not None and self.form.locked != lock:
+            self.form.locked = lock
+        player = self.ex.player
+        if player is not None:
+            player.param.update(follow=follow, lead=self.role == "teacher")
+        if self.box is None:
+            return
+        state = {"role": self.role, "code": c.code if c else "", "mode": c.mode if c else "",
+                 "following": follow, "census": self._census() if self.role == "teacher" else {},
+                 "grace": GRACE_S}
+        if self.role == "teacher":
+            state["token"] = c.token_for(self)
+        else:
+            state["token"] = ""
+        self.box.param.update(**{k: v for k, v in state.items() if getattr(self.box, k) != v})
+
+    def _census(self):
+        census = self.klass.census()
+        pick = self.box.pick if self.box is not None else PICTURED[0]
+        p = self.ex.param[pick]
+        lo, hi = p.bounds if p.bounds else (np.nan, np.nan)
+        return {"students": census["students"], "following": census["following"], "pick": pick,
+                "values": histogram([v.get(pick) for v in census["values"]], lo, hi),
+                "plateaus": histogram(census["plateaus"], np.nan, np.nan), "reported": len(census["plateaus"]),
+                "unit": _unit(self.ex)}
+
+
+def _unit(explorer):
+    try:
+        return "GPa" if explorer.gpa_per_unit(explorer.config()) else "units of rho_ref u^2"
+    except ConfigError:
+        return ""
+
+
+def _text(raw):
+    if isinstance(raw, (list, tuple)):
+        raw = raw[-1] if raw else ""
+    if isinstance(raw, bytes):
+        raw = raw.decode("utf-8", errors="replace")
+    return str(raw)
