@@ -69,10 +69,10 @@ def histogram(values, lo, hi, bins=BINS):
     values = np.asarray([v for v in values if v is not None and np.isfinite(v)], dtype=float)
     if values.size == 0:
         return []
-    if not (np.isfinite(lo) and np.isfinite(hi)) or hi <= lo:
+    if not (np.isfinite(lo) and np.isfinite(hi)) or hi <= lo:  # the values' own range, 10% of its middle at least
         lo, hi = float(values.min()), float(values.max())
-    if hi <= lo:
-        hi = lo + 1.0 if lo == 0 else lo * 1.001 + 1e-9
+        mid, half = (lo + hi) / 2, max((hi - lo) / 2, 0.05 * abs((lo + hi) / 2), 1e-6)
+        lo, hi = mid - half, mid + half
     counts, edges = np.histogram(np.clip(values, lo, hi), bins=bins, range=(lo, hi))
     digits = max(0, min(4, int(-np.floor(np.log10((hi - lo) / bins))) + 1))
     return [[f"{a:.{digits}f}-{b:.{digits}f}", int(n)] for a, b, n in zip(edges[:-1], edges[1:], counts)]

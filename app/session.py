@@ -11,7 +11,6 @@ per-session callback while a run plays; what it still does per run is the
 readouts, the x-t diagram when its tab is open, and the exports asked for.
 """
 
-import io
 import logging
 
 import numpy as np
@@ -20,10 +19,10 @@ import param
 
 import solver
 from solver import PRESETS, ConfigError, metrics
-from solver.export import gauges_csv, material_labels, profiles_csv
+from solver.export import material_labels
 from solver.simulate import body_names
 
-from . import figures, messages, wire
+from . import exports, figures, messages, wire
 from .class_link import CLASS_KEYS, ClassLink
 from .links import Links
 from .player import Player, initial
@@ -215,8 +214,7 @@ class Explorer(Links, Settings):
 
     # ----- a class (app.class_link) -----------------------------------------------
     def apply_query(self, args, own=True):
-        """A URL's query (app.links.Links.apply_query); its class keys join or open a
-        class (``own``: the page's own URL, not a class's settings)."""
+        """A URL's query (Links.apply_query); in the page's ``own``, class keys join or open a class."""
         args = dict(args)
         wish = {k: args.pop(k) for k in CLASS_KEYS if k in args}
         errors = super().apply_query(args)
@@ -385,30 +383,9 @@ class Explorer(Links, Settings):
     refuse = warn  # a value from the page not taken (app.controls): said in one line
 
     def export(self, what):
-        """(file name, CSV text) of an export the page asked for, from the run on screen."""
-        rec = self.runs.shown("main")
-        if rec is None or not rec.frames:
-            return None
-        if what == "gauges":
-            fr = rec.frames
-            return "gauges.csv", gauges_csv(np.concatenate([f.gauge_t for f in fr]),
-                                            np.column_stack([np.concatenate([f.gauge_u for f in fr]),
-                                                             np.concatenate([f.rear_u for f in fr])]),
-                                            rec.config.gauge_names + (wire.REAR,))
-        if what == "profiles":
-            times = np.array([f.t for f in rec.frames])
-            frame = rec.frames[int(np.argmin(np.abs(times - self.player.time)))]
-            body = np.repeat(np.arange(len(rec.config.bodies)), rec.config.body_counts())
-            return "profiles.csv", profiles_csv(frame, material_labels(rec.config, body))
-        return None
-
-    def gauges_csv(self):
-        out = self.export("gauges")
-        return io.StringIO(out[1] if out else "")
-
-    def profiles_csv(self):
-        out = self.export("profiles")
-        return io.StringIO(out[1] if out else "")
+        """(file name, CSV text) of an export the page asked for, from the run on screen
+        (app.exports), at the playhead."""
+        return exports.export(self.runs.shown("main"), what, self.player.time)
 
     def close(self):
         """Stop this session's threads (idempotent)."""

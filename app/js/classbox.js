@@ -80,7 +80,10 @@ export function render({ model }) {
     Object.assign(input, {type: "text", placeholder: "class code", maxLength: 12, autocapitalize: "characters",
                           spellcheck: false})
     input.setAttribute("aria-label", "class code")
-    const go = () => { if (input.value.trim()) window.location.href = joinUrl(window.location.href, input.value.trim()) }
+    const go = () => {
+      const code = input.value.toUpperCase().replace(/[\s-]/g, "")
+      if (code) window.location.href = joinUrl(window.location.href, code)
+    }
     input.addEventListener("keydown", (e) => { if (e.key === "Enter") go() })
     row.appendChild(input)
     row.appendChild(button("join", "follow a class: the code on the teacher's screen", go))
@@ -116,7 +119,8 @@ export function render({ model }) {
     code.appendChild(make("span", "code-label", "class code "))
     code.appendChild(make("span", "code-value", model.code))
     box.appendChild(code)
-    box.appendChild(make("div", "where", `students open ${joinUrl(window.location.href, model.code)}`))
+    const join = new URL(joinUrl(window.location.href, model.code))
+    box.appendChild(make("div", "where", `students type the code, or open ${join.host}${join.pathname}${join.search}`))
     const c = model.census || {}
     box.appendChild(make("div", "line count",
       `${c.students || 0} student${c.students === 1 ? "" : "s"} connected · ${c.following || 0} following`))
@@ -138,7 +142,8 @@ export function render({ model }) {
     })
     row.appendChild(copy)
     box.appendChild(row)
-    if ((c.values && c.values.length) || (c.plateaus && c.plateaus.length)) {
+    // during free explore: what the students chose, and where their runs put the plateau
+    if (model.mode === "free" && ((c.values && c.values.length) || (c.plateaus && c.plateaus.length))) {
       const pick = make("select", "pick")
       pick.setAttribute("aria-label", "the control the picture shows")
       for (const name of model.pictured) {
