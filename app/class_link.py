@@ -15,7 +15,7 @@ shows the code, the buttons and, to the teacher, the class.
 """
 
 import logging
-from urllib.parse import parse_qs
+from urllib.parse import parse_qs, urlencode
 
 import numpy as np
 
@@ -29,6 +29,11 @@ log = logging.getLogger(__name__)
 
 #: the URL's keys of a class (not settings: app.links never sees them)
 CLASS_KEYS = ("class", "teach")
+#: a following page gets a run's first chunks at once, then the rest at most this often
+#: (app.runs.RunControl.batch_s): 2-3 messages a run, not one per chunk
+FOLLOW_BATCH_S = 0.5
+#: the longest a class waits for its teacher's new run to have frames before it follows
+WAIT_S = 0.5
 #: the controls whose values the teacher's picture of the class can show
 PICTURED = ("alpha_rho", "gap", "impact_speed", "ca_layer2", "rho0_layer2", "n_per_length")
 BINS = 8
@@ -89,6 +94,8 @@ class ClassLink:
         self.form = None  # the page's Controls, whose lock this sets
         self._due = set()
         self._applying = False
+        self._waiting = None  # the teacher's run whose first frames the class waits for
+        self._clock_seq = None  # the class's playhead this page last took (its number)
 
     # ----- from the Explorer ---------------------------------------------------------
     def ask(self, wish):
@@ -131,15 +138,45 @@ class ClassLink:
         self._show()
         self.moved()
 
-    def hello(self):
-        """The page's player is ready (its hello): a follower takes the teacher's playhead."""
-        if self.following():
-            self.ex.player.send(messages.clock(self.klass.clock_now(CLASSES.now())))
+    def hello(self, again=True):
+        """The page's player is ready (its hello): a follower takes the teacher's playhead
+        (``again`` False: only if it moved since this page last took it)."""
+        if not self.following() or (not again and self._clock_seq == self.klass.clock["seq"]):
+            return
+        if self.ex.player.send(messages.clock(self.klass.clock_now(CLASSES.now()))):
+            self._clock_seq = self.klass.clock["seq"]
 
     def moved(self):
-        """The page's settings changed: a teacher's go to the class."""
-        if self.role == "teacher" and not self._applying and self.klass is not None and not self.klass.ended:
-            self.klass.publish(self, self.ex.settings_query())
+        """The page's settings changed: a teacher's go to the class once its run has its
+        first frames (or after WAIT_S), so that each follower's page gets the run in the
+        message that follows the settings."""
+        if self.role != "teacher" or self._applying or self.klass is None or self.klass.ended:
+            return
+        self._unwait()
+        rec, doc = self.ex.runs.record("main"), self.ex._doc
+        if rec is None or rec.chunks or rec.finished or doc is None or doc.session_context is None:
+            self._publish(rec)
+            return
+        self._waiting = rec
+        rec.follow(self._first_frames)
+        doc.add_timeout_callback(lambda: self._publish(self._waiting) if self._waiting is rec else None,
+                                 int(1000 * WAIT_S))
+
+    def _first_frames(self, rec):
+        """From the run's worker: it has frames (or has ended)."""
+        if rec is self._waiting:
+            rec.unfollow(self._first_frames)
+            next_tick(self.ex._doc, lambda: self._publish(rec) if self._waiting is rec else None)
+
+    def _unwait(self):
+        if self._waiting is not None:
+            self._waiting.unfollow(self._first_frames)
+            self._waiting = None
+
+    def _publish(self, rec):
+        self._unwait()
+        if self.role == "teacher" and self.klass is not None and not self.klass.ended:
+            self.klass.publish(self, self.ex.settings_query(), main=rec.config if rec is not None else None)
 
     def clock(self, t, playing, speed):
         if self.role == "teacher" and self.klass is not None and not self.klass.ended:
@@ -158,6 +195,12 @@ class ClassLink:
     def following(self):
         return self.role == "student" and self.klass is not None and self.klass.following(self)
 
+    def shown_query(self):
+        """A follower's address: the class's settings (its own follow them a tick later)."""
+        if self.following() and self.klass.state:
+            return self.klass.state + "&" + urlencode({"class": self.klass.code})
+        return None
+
     def extra_query(self):
         """What the page's address adds to its settings: the class it is in."""
         return {"class": self.klass.code} if self.klass is not None and not self.klass.ended else {}
@@ -168,6 +211,7 @@ class ClassLink:
         self._show()
 
     def close(self):
+        self._unwait()
         self._drop()
 
     # ----- from the page's box ------------------------------------------------------
@@ -210,6 +254,18 @@ class ClassLink:
             next_tick(doc, self._apply)
 
     def _apply(self):
+        """What is due. As the page's own document, so that Panel sends the player's
+        messages at once (the teacher's run, the playhead), not from a callback queued
+        behind every other follower's."""
+        doc = self.ex._doc
+        if doc is None or doc.session_context is None:
+            self._apply_due()
+            return
+        from panel.io.state import set_curdoc
+        with set_curdoc(doc):
+            self._apply_due()
+
+    def _apply_due(self):
         due, self._due = self._due, set()
         c = self.klass
         if c is None:
@@ -221,15 +277,48 @@ class ClassLink:
             self.ex.send_url()
             return
         if "state" in due and self.following():
+            # the teacher's run first, in this message; the controls on a next tick, after
+            # every follower has its run
+            if c.main is not None and self.ex.show_run(c.main):
+                self._later(self._settle)
+            else:
+                self._later(self._settle)
+                return
+        if "clock" in due:
+            self.hello(again=False)
+        if due - {"state", "clock"}:
+            self._show()
+
+    def _settle(self):
+        if self.following():
             self._apply_state()
-        if "clock" in due or "state" in due:
-            self.hello()
-        self._show()
+            self._show()
+
+    def _later(self, fn):
+        """``fn`` on a next tick of the page, its changes to the page's models sent as one
+        message (Panel's ``unlocked``: one PATCH-DOC, not one per model changed)."""
+        doc = self.ex._doc
+        if doc is None or doc.session_context is None:
+            fn()
+            return
+
+        def held():
+            from panel.io import unlocked
+            from panel.io.state import set_curdoc
+            with set_curdoc(doc), unlocked():
+                fn()
+        next_tick(doc, held)
 
     def _apply_state(self):
+        """The class's settings on this page: those that differ from its own (all of them
+        when the case or the lesson step differs: those set every control first)."""
+        want, have = parse_qs(self.klass.state), parse_qs(self.ex.settings_query())
+        diff = {k: v for k, v in want.items() if have.get(k) != v}
+        if not diff:
+            return
         self._applying = True
         try:
-            self.ex.apply_query(parse_qs(self.klass.state), own=False)
+            self.ex.apply_query(want if {"preset", "lesson"} & set(diff) else diff, own=False)
         finally:
             self._applying = False
 
@@ -247,6 +336,7 @@ class ClassLink:
         player = self.ex.player
         if player is not None:
             player.param.update(follow=follow, lead=self.role == "teacher")
+        self.ex.runs.batch_s = FOLLOW_BATCH_S if follow else 0.0
         if self.box is None:
             return
         state = {"role": self.role, "code": c.code if c else "", "mode": c.mode if c else "",

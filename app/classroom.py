@@ -63,8 +63,8 @@ class Class:
 
     def __init__(self, code, token, state, now):
         self.code, self._token = code, token
-        self.state = state
-        self.clock = {"t": 0.0, "playing": True, "speed": None, "at": now}
+        self.state, self.main = state, None
+        self.clock = {"t": 0.0, "playing": True, "speed": None, "at": now, "seq": 0}
         self.mode = "follow"
         self.created = now
         self.teacher = None  # the member that leads (None: the teacher's page has gone)
@@ -90,17 +90,19 @@ class Class:
             raise Refused("only the teacher's page holds the teacher link")
         return self._token
 
-    def publish(self, member, state):
-        """The teacher's settings changed: the followers follow."""
+    def publish(self, member, state, main=None):
+        """The teacher's settings changed: the followers follow. ``main``: the key of
+        the teacher's run (a follower can show it before it applies the settings)."""
         self._check_teacher(member)
         if state == self.state:
             return
-        self.state = state
+        self.state, self.main = state, main
         self._tell_followers("state")
 
     def publish_clock(self, member, t, playing, speed, now):
         self._check_teacher(member)
-        self.clock = {"t": float(t), "playing": bool(playing), "speed": speed, "at": now}
+        self.clock = {"t": float(t), "playing": bool(playing), "speed": speed, "at": now,
+                      "seq": self.clock["seq"] + 1}
         self._tell_followers("clock")
 
     def clock_now(self, now):

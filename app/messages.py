@@ -26,6 +26,13 @@ From the page (``Player._handle_msg``):
   ``lead``).
 """
 
+import numpy as np
+
+from solver.export import material_labels
+from solver.simulate import body_names
+
+from . import figures, wire
+
 #: the runs a page shows: its own, the one beside it, the Godunov reference
 ROLES = ("main", "twin", "ref")
 
@@ -71,3 +78,22 @@ def file(name, text):
 def clock(state):
     """A following page's playhead: the teacher's, now (app.classroom.Class.clock_now)."""
     return {"kind": "clock", "t": float(state["t"]), "playing": bool(state["playing"]), "speed": state["speed"]}
+
+
+def meta(role, rec, query=None):
+    """What the page needs to draw record ``rec`` for ``role`` (a ``run`` message's
+    ``meta``); ``query``: the page's address for its main run."""
+    cfg = rec.config
+    if role == "ref":
+        return {"n": rec.result.n_cells, "frames": len(rec.result.times), "gauges": list(cfg.gauge_names),
+                "t_end": cfg.t_end, "frame_dt": cfg.frame_dt}
+    colors = figures.material_colors(cfg)
+    names = list(material_labels(cfg, range(len(cfg.bodies))))
+    counts = cfg.body_counts()
+    out = {"n": cfg.n_particles, "counts": counts, "ends": np.cumsum(counts)[:-1].tolist(),
+           "materials": names, "colors": [colors[m] for m in names], "layers": list(body_names(cfg)),
+           "gauges": list(cfg.gauge_names) + [wire.REAR], "t_end": cfg.t_end, "frame_dt": cfg.frame_dt,
+           "frames": int(round(cfg.t_end / cfg.frame_dt)) + 2}
+    if query is not None:
+        out["query"] = query
+    return out

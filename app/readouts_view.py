@@ -158,3 +158,18 @@ def conservation_html(runs):
             "energy E = kinetic + internal; heat: the internal energy the shocks left, beyond what the "
             "materials store elastically, as a share of E)" + _table(head, rows)
             + f"<div>heat(t) / E, t from 0 to {float(runs[0][1]['t'][-1]):.2f}</div>" + _sparkline(series))
+
+
+def runs_html(runs, gpa_per_unit, spall_gpa):
+    """The readouts of the run on show and of the one beside it (``runs``: [(label,
+    record)], the shown run first): the first's readouts, both methods' transmitted
+    pressures side by side, each run's conservation. Kept on the first record: the pages
+    that show it (a class) build it once."""
+    rec = runs[0][1]
+    key = (gpa_per_unit, spall_gpa, tuple((label, r.run_id) for label, r in runs))
+    if key not in rec.html:
+        text = readouts_html(rec.readouts, gpa_per_unit, spall_gpa)
+        if len(runs) > 1:
+            text += beside_html([(label, r.readouts) for label, r in runs])
+        rec.html[key] = text + conservation_html([(label, r.result.diagnostics) for label, r in runs])
+    return rec.html[key]

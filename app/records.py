@@ -82,6 +82,7 @@ class RunRecord(_Followed):
         self.frames = []
         self.result = None
         self.readouts = None  # solver.readouts.Readouts of the finished run
+        self.html = {}  # its readouts' HTML, by what else it depends on (app.session)
         self.first_frame_at = None
         self._pending, self._first_chunk_at, self._next_at = [], None, 0.0
 

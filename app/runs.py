@@ -41,7 +41,7 @@ RESCHEDULE_S = 1.0
 
 
 class _Role:
-    __slots__ = ("name", "runner", "key", "shown", "pending", "sent", "done_sent", "mine", "resend")
+    __slots__ = ("name", "runner", "key", "shown", "pending", "sent", "done_sent", "mine", "resend", "sent_at")
 
     def __init__(self, name, runner):
         self.name, self.runner = name, runner
@@ -49,6 +49,7 @@ class _Role:
         self.pending = []  # records asked for after the shown one, oldest first
         self.sent, self.done_sent = 0, False
         self.resend = False  # the next message sends chunks the page asked for again
+        self.sent_at = 0.0  # when its last message went (``RunControl.batch_s``)
         self.mine = set()  # ids of the records this session computed itself
 
     @property
@@ -72,6 +73,11 @@ class RunControl:
         self._scheduled = 0.0  # when the pending flush was asked for (0: none is)
         self.closed = False
         self.gate = gate
+        #: 0: a run's chunks go as they are computed; else, after a run's first chunks, the
+        #: rest at most this often and with its end (a page that follows a class: one
+        #: computation, 60 pages, and every message to a page costs the server the same
+        #: whatever it carries)
+        self.batch_s = 0.0
 
     # ----- what each role shows -------------------------------------------------------
     def record(self, role):
@@ -128,7 +134,7 @@ class RunControl:
         if rec.chunks or rec.finished:
             self.flush()
         elif self.doc is not None and self.doc.session_context is not None and self.player.ready \
-                and r.name == "main":
+                and r.name == "main" and not self.batch_s:
             # the callback holds the run's id, not the record: Bokeh's session callbacks are
             # freed by the cyclic collector only, and a record is ~5 MB of frames
             run_id = rec.run_id
@@ -192,6 +198,9 @@ class RunControl:
             r.shown, r.sent, r.done_sent = nxt, 0, False
             msg = messages.run(r.name, nxt.run_id, self._meta(r.name, nxt))
         elif r.shown is not None and (len(r.shown.chunks) > r.sent or (r.shown.finished and not r.done_sent)):
+            if self.batch_s and not r.shown.finished and not r.resend \
+                    and time.monotonic() - r.sent_at < self.batch_s:
+                return  # with the next chunk after batch_s, or with the end
             msg = messages.chunk(r.name, r.shown.run_id, resent=r.resend)
             r.resend = False
         else:
@@ -204,6 +213,7 @@ class RunControl:
         if finished and not r.done_sent and r.sent == len(rec.chunks):
             r.done_sent = True
             msg["done"] = self._done(r.name, rec)
+        r.sent_at = time.monotonic()
         self.player.send(msg)
 
     def messages(self, role):

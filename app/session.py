@@ -22,11 +22,11 @@ from solver import PRESETS, ConfigError, metrics
 from solver.export import material_labels
 from solver.simulate import body_names
 
-from . import exports, figures, messages, wire
+from . import exports, figures, messages
 from .class_link import CLASS_KEYS, ClassLink
 from .links import Links
 from .player import Player, initial
-from .readouts_view import beside_html, conservation_html, readouts_html
+from .readouts_view import runs_html
 from .records import BatchRecord, ReferenceRecord, RunRecord
 from .runs import RunControl
 from .serving import store as stores
@@ -164,8 +164,10 @@ class Explorer(Links, Settings):
             self.message = ""  # the error belonged to the previous settings
         if _view_key(cfg) != _view_key(self._view[0]):
             self._view_config(cfg)
+        shown = self.runs.record("main")
+        if shown is None or shown.config != cfg:
+            self.live.show_rear_marks(None)  # the last run's, until this one ends
         self._cfg = cfg
-        self.live.show_rear_marks(None)  # the last run's, until this one ends
         self.runs.show("main", cfg, lambda: RunRecord(cfg), live=self._live)
         self._show_twin(cfg)
         self._show_reference(cfg)
@@ -212,6 +214,15 @@ class Explorer(Links, Settings):
         self.player.send(messages.url(self.query()))
         self.class_link.moved()
 
+    def show_run(self, cfg):
+        """Show the run of ``cfg`` before the settings that make it (a class's follower:
+        the teacher's run first, the controls after); False if the figures are not set
+        up for it (another case: the settings first)."""
+        if not self._started or self._closed or _view_key(cfg) != _view_key(self._view[0]):
+            return False
+        self.runs.show("main", cfg, lambda: RunRecord(cfg))
+        return True
+
     # ----- a class (app.class_link) -----------------------------------------------
     def apply_query(self, args, own=True):
         """A URL's query (Links.apply_query); in the page's ``own``, class keys join or open a class."""
@@ -229,22 +240,11 @@ class Explorer(Links, Settings):
     def extra_query(self):
         return self.class_link.extra_query()
 
+    def query(self):
+        return self.class_link.shown_query() or super().query()
+
     def _meta(self, role, rec):
-        """What the page needs to draw ``rec`` (app.messages: a run's ``meta``)."""
-        cfg = rec.config
-        if role == "ref":
-            return {"n": rec.result.n_cells, "frames": len(rec.result.times), "gauges": list(cfg.gauge_names),
-                    "t_end": cfg.t_end, "frame_dt": cfg.frame_dt}
-        colors = figures.material_colors(cfg)
-        names = list(material_labels(cfg, range(len(cfg.bodies))))
-        counts = cfg.body_counts()
-        meta = {"n": cfg.n_particles, "counts": counts, "ends": np.cumsum(counts)[:-1].tolist(),
-                "materials": names, "colors": [colors[m] for m in names], "layers": list(body_names(cfg)),
-                "gauges": list(cfg.gauge_names) + [wire.REAR], "t_end": cfg.t_end, "frame_dt": cfg.frame_dt,
-                "frames": int(round(cfg.t_end / cfg.frame_dt)) + 2}
-        if role == "main":
-            meta["query"] = self.query()
-        return meta
+        return messages.meta(role, rec, self.query() if role == "main" else None)
 
     def _done(self, role, rec):
         """The "done" message of a record, and what its end changes on the server."""
@@ -298,13 +298,11 @@ class Explorer(Links, Settings):
         method's transmitted pressures side by side, and each run's conservation."""
         if rec.readouts is None:
             return
-        text = readouts_html(rec.readouts, self.gpa_per_unit(rec.config), self.spall_strength)
         runs = [(method_label(rec.config, self.twin if self.side_by_side else None), rec)]
         twin = self.runs.shown("twin") if self.side_by_side else None
         if twin is not None and twin.status == "done" and twin.readouts is not None:
             runs.append((method_label(twin.config, self.twin), twin))
-            text += beside_html([(label, r.readouts) for label, r in runs])
-        self.readouts = text + conservation_html([(label, r.result.diagnostics) for label, r in runs])
+        self.readouts = runs_html(runs, self.gpa_per_unit(rec.config), self.spall_strength)
 
     @param.depends("spall_strength", watch=True)
     def _on_spall(self):

@@ -59,6 +59,7 @@ class Figures:
 
         self._ranges = ranges
         self._reference_visible = bool(show_reference)
+        self._reference_set = None  # what set_reference_visible last applied
         self.twin_figure = None
         # in its own cell (app.page.twin_cell): not a flex item itself
         self.twin_pane = pn.pane.Bokeh(None, visible=False, sizing_mode="stretch_width", margin=(0, 4),
@@ -93,7 +94,7 @@ class Figures:
             "p", self._ranges, self.twin_particles, self.n_interfaces, self.ref_profile)
         self.ref_renderers.append(ref)
         self.twin_pane.object = self.twin_figure
-        self.set_reference_visible(self._reference_visible)
+        self.set_reference_visible(self._reference_visible, again=True)
         self._set_twin_ranges(self._ranges)
         if self.on_targets is not None:
             self.on_targets()
@@ -178,9 +179,12 @@ class Figures:
         if self.twin_figure is not None:
             self.twin_figure.visible = bool(visible)
 
-    def set_reference_visible(self, visible):
-        """The reference curves and their legend entries: a legend shows only what is drawn."""
-        self._reference_visible = bool(visible)
+    def set_reference_visible(self, visible, again=False):
+        """The reference curves and their legend entries: a legend shows only what is drawn
+        (nothing to do if that is so already, unless ``again``: a figure was added)."""
+        if self._reference_set == bool(visible) and not again:
+            return
+        self._reference_visible = self._reference_set = bool(visible)
         for r in self.ref_renderers:
             r.visible = visible
         figs = [*self.figures.values(), self.gauge_figure] + ([self.twin_figure] if self.twin_figure else [])

@@ -183,6 +183,7 @@ async def student(base_url, name, values, every, query="", timeout=60.0, wait_la
     reader = asyncio.ensure_future(read())
     asker = asyncio.ensure_future(ask())
     try:
+        await _patch(v.channel[0], READY)
         await _patch(v.channel[0], _hello(player, initial))
         for k, value in enumerate(values):
             st.moves.append(Move(value, time.perf_counter()))
@@ -205,6 +206,12 @@ def _event(model_id, data):
     return {"kind": "MessageSent", "msg_type": "bokeh_event",
             "msg_data": {"type": "event", "name": "data_event",
                          "values": {"type": "map", "entries": [["model", {"id": model_id}], ["data", _map(data)]]}}}
+
+
+#: what bokehjs sends once the page is rendered and idle: Panel then writes the session's
+#: messages at once (its ``state._connected``), not from a next-tick callback each
+READY = {"kind": "MessageSent", "msg_type": "bokeh_event",
+         "msg_data": {"type": "event", "name": "document_ready", "values": {"type": "map", "entries": []}}}
 
 
 def _hello(player, initial):
