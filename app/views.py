@@ -135,8 +135,10 @@ class Figures:
         near = 0.04 * (self._ranges["t"][1] - self._ranges["t"][0])
         dy = [6 if k and m[1] - marks[k - 1][1] < near else -14 for k, m in enumerate(marks)]
         dx = [-44 if m[1] > self._ranges["t"][1] - 2 * near else 4 for m in marks]  # not past the right edge
-        self.rear_marks.data = {"t": [m[1] for m in marks], "u": [m[2] for m in marks],
-                                "label": [m[0] for m in marks], "dx": dx, "dy": dy}
+        data = {"t": [m[1] for m in marks], "u": [m[2] for m in marks], "label": [m[0] for m in marks],
+                "dx": dx, "dy": dy}
+        if data != dict(self.rear_marks.data):  # (no change, no message to the page)
+            self.rear_marks.data = data
 
     def show_config(self, cfg, colors, ranges):
         """The p-u plane's loci and match points, the axes, and the gauges of a configuration."""

@@ -15,7 +15,8 @@ function book() {
   const hook = (name) => (...args) => seen.push([name, ...args.map((a) => (a && a.id != null ? a.id : a))])
   const r = new Runs(inflate, {begin: hook("begin"), decoded: (role, run, h) => seen.push(["decoded", role, h.first]),
                                done: hook("done"), status: hook("status"), clear: hook("clear"), url: hook("url"),
-                               readouts: hook("readouts"), file: hook("file")})
+                               readouts: hook("readouts"), file: hook("file"),
+                               clock: (msg) => seen.push(["clock", msg.t, msg.playing, msg.speed])})
   return [r, seen]
 }
 
@@ -67,8 +68,9 @@ test("the page's own messages: status, address, readouts, a file", () => {
   r.take({kind: "url", query: "preset=test-case"})
   r.take({kind: "readouts", html: "<b>x</b>"})
   r.take({kind: "file", name: "g.csv", text: "t,A"})
+  r.take({kind: "clock", t: 0.125, playing: false, speed: 0.05})  // a class's: the teacher's playhead
   assert.deepEqual(seen, [["status", "main", "computing"], ["url", "preset=test-case"], ["readouts", "<b>x</b>"],
-                          ["file", "g.csv", "t,A"]])
+                          ["file", "g.csv", "t,A"], ["clock", 0.125, false, 0.05]])
 })
 
 test("it asks for what it lacks only when a run is incomplete and nothing came for ASK_MS", async () => {

@@ -11,6 +11,7 @@ import pytest
 import yaml
 
 from app.serving import cluster
+from app.serving.replicas import first_letters
 from app.serving.server import SESSION_LIFETIME_MS
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -51,6 +52,14 @@ def test_compose_replicas_are_the_proxys_backends_with_health_checks():
         assert "/liveness" in " ".join(s["healthcheck"]["test"])
         assert "--use-xheaders" in s["environment"]["SPH1D_SERVE_FLAGS"]
         assert "SPH1D_ORIGIN" in s["environment"]
+    # a class's pages go to the replica its code names: each replica knows its place, and
+    # the proxy's map sends the codes of replica k to replica k's address
+    places = {f"{s['networks']['sph1d']['ipv4_address']}:5006": s["environment"]["SPH1D_REPLICA"]
+              for s in replicas.values()}
+    assert sorted(places.values()) == [f"{k}/{len(places)}" for k in range(len(places))]
+    for address, place in places.items():
+        k, n = map(int, place.split("/"))
+        assert re.search(rf'"~\*\^\[{first_letters(k, n)}\]" {re.escape(address)};', CONF), (address, place)
     proxy = services["proxy"]
     assert proxy["image"].startswith("nginx:") and "./nginx.conf:/etc/nginx/nginx.conf:ro" in proxy["volumes"]
     assert all(proxy["depends_on"][name]["condition"] == "service_healthy" for name in replicas)
