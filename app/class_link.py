@@ -30,7 +30,7 @@ log = logging.getLogger(__name__)
 #: the URL's keys of a class (not settings: app.links never sees them)
 CLASS_KEYS = ("class", "teach")
 #: a following page gets a run's first chunks at once, then the rest at most this often
-#: (app.runs.RunControl.batch_s): 2-3 messages a run, not one per chunk
+#: (the batch_s of app.runs.RunControl): 2-3 messages a run, not one per chunk
 FOLLOW_BATCH_S = 0.5
 #: the longest a class waits for its teacher's new run to have frames before it follows
 WAIT_S = 0.5

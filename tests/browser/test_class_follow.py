@@ -49,8 +49,8 @@ def test_a_class_follows_its_teacher_in_chromium(server, context, guarded):
     box = phone.locator(".sph1d-class input")
     box.fill(code.lower())  # typed as a student types it
     box.press("Enter")
-    wait_for(phone, lambda: f"class={code}" in phone.url and "class " + code in phone.locator(".sph1d-class").inner_text(),
-             timeout=60)
+    wait_for(phone, lambda: f"class={code}" in phone.url
+             and "class " + code in phone.locator(".sph1d-class").inner_text(), timeout=60)
     for student in (one, phone):
         wait_for(student, lambda s=student: _done(s), timeout=90)
         assert "following the teacher" in student.locator(".sph1d-class").inner_text()

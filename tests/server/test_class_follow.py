@@ -17,7 +17,6 @@ from servers import cpu_seconds
 from app.serving.cluster import wait_ready_for_class
 from app.serving.replicas import replica_of
 
-
 N, MOVES, EVERY = 60, 10, 5.0
 
 
