@@ -7,13 +7,17 @@ from the page's player) and that its run ended (``ran``: a student's values and
 plateau for the teacher's picture). The class tells the link what changed
 (``notify``, on the server's loop); the link applies it on its own page's next tick,
 all that is due at once: a follower whose teacher moved three sliders in a row
-applies the newest settings once, and the run store hands it the teacher's run.
+applies the newest settings once. The teacher's run comes first: the class is told
+once that run has frames, each follower shows it at once (the record the run store
+shares: one computation for the class), and its own controls take the settings on a
+later tick, after every follower has the run.
 
 While a page follows, its controls and its playback bar are locked (the form says
 why), and the form refuses a value sent anyway. The page's box (app.class_box)
 shows the code, the buttons and, to the teacher, the class.
 """
 
+import asyncio
 import logging
 from urllib.parse import parse_qs, urlencode
 
@@ -48,12 +52,13 @@ def _sweep_every(seconds=5.0):
     if _sweeping:
         return
     try:
-        from tornado.ioloop import PeriodicCallback
-        timer = PeriodicCallback(CLASSES.sweep, seconds * 1000)
-        timer.start()
-        _sweeping.append(timer)
+        asyncio.get_running_loop()
     except RuntimeError:  # no event loop (a test without a server): find() and open() sweep
-        pass
+        return
+    from tornado.ioloop import PeriodicCallback
+    timer = PeriodicCallback(lambda: CLASSES.sweep(), seconds * 1000)  # (the module's, even if replaced)
+    timer.start()
+    _sweeping.append(timer)
 
 
 def plateau(rec, gpa):
@@ -86,8 +91,8 @@ def histogram(values, lo, hi, bins=BINS):
 class ClassLink:
     """The class of one Explorer (``explorer``: its settings, player, form and box)."""
 
-    def __init__(self, explorer):
-        self.ex = explorer
+    def __init__(self, explorer, doc):
+        self.ex, self._doc = explorer, doc
         self.klass = None
         self.role = ""  # "", "student" or "teacher"
         self.box = None  # the page's ClassBox (app.class_box), once the page is built
@@ -153,7 +158,7 @@ class ClassLink:
         if self.role != "teacher" or self._applying or self.klass is None or self.klass.ended:
             return
         self._unwait()
-        rec, doc = self.ex.runs.record("main"), self.ex._doc
+        rec, doc = self.ex.runs.record("main"), self._doc
         if rec is None or rec.chunks or rec.finished or doc is None or doc.session_context is None:
             self._publish(rec)
             return
@@ -166,7 +171,7 @@ class ClassLink:
         """From the run's worker: it has frames (or has ended)."""
         if rec is self._waiting:
             rec.unfollow(self._first_frames)
-            next_tick(self.ex._doc, lambda: self._publish(rec) if self._waiting is rec else None)
+            next_tick(self._doc, lambda: self._publish(rec) if self._waiting is rec else None)
 
     def _unwait(self):
         if self._waiting is not None:
@@ -221,7 +226,7 @@ class ClassLink:
         try:
             if "lead" in data:
                 self.lead(data["lead"])
-            elif "follow" in data and self.role == "student":
+            elif isinstance(data.get("follow"), bool) and self.role == "student":
                 self.klass.follow(self, data["follow"] is True)
                 if data["follow"] is True:
                     self._apply_state()
@@ -247,7 +252,7 @@ class ClassLink:
         self._due.add(what)
         if not first:
             return
-        doc = self.ex._doc
+        doc = self._doc
         if doc is None or doc.session_context is None:  # no server (tests): at once
             self._apply()
         else:
@@ -257,7 +262,7 @@ class ClassLink:
         """What is due. As the page's own document, so that Panel sends the player's
         messages at once (the teacher's run, the playhead), not from a callback queued
         behind every other follower's."""
-        doc = self.ex._doc
+        doc = self._doc
         if doc is None or doc.session_context is None:
             self._apply_due()
             return
@@ -277,13 +282,11 @@ class ClassLink:
             self.ex.send_url()
             return
         if "state" in due and self.following():
-            # the teacher's run first, in this message; the controls on a next tick, after
-            # every follower has its run
-            if c.main is not None and self.ex.show_run(c.main):
-                self._later(self._settle)
-            else:
-                self._later(self._settle)
-                return
+            # the teacher's run first, in this message (unless the figures must change
+            # first: another case); the controls on a next tick, after every follower's run
+            if c.main is not None:
+                self.ex.show_run(c.main)
+            self._later(self._settle)
         if "clock" in due:
             self.hello(again=False)
         if due - {"state", "clock"}:
@@ -297,7 +300,7 @@ class ClassLink:
     def _later(self, fn):
         """``fn`` on a next tick of the page, its changes to the page's models sent as one
         message (Panel's ``unlocked``: one PATCH-DOC, not one per model changed)."""
-        doc = self.ex._doc
+        doc = self._doc
         if doc is None or doc.session_context is None:
             fn()
             return

@@ -77,7 +77,7 @@ class Explorer(Links, Settings):
         self._view = None  # (config, colors, labels, layers) the figures are set up for
         self._cfg = None  # the Config of the run on show
         self.live = self.player = None  # the figures and the bar, built once the parameters are set
-        self.class_link = ClassLink(self)  # the class it leads, follows or is not in
+        self.class_link = ClassLink(self, self._doc)  # the class it leads, follows or is not in
         super().__init__(**params)
         cfg = self.safe_config() or solver.load_case(self.preset)
         ranges = figures.axis_ranges(cfg)

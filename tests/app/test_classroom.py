@@ -31,8 +31,8 @@ def clock(monkeypatch):
 
 
 @pytest.fixture
-def page(explorer_factory, clock):
-    """``page(query)`` -> (explorer, Page): a page opened at ``query``, its sidebar built, its run started."""
+def opened(explorer_factory, clock):
+    """``opened(query)`` -> (explorer, Page): a page opened at ``query``, its sidebar built, its run started."""
     def make(query=None):
         e = explorer_factory(preset="test-case")
         shown = Page(e)
@@ -43,8 +43,8 @@ def page(explorer_factory, clock):
     return make
 
 
-def _teacher(page):
-    t, tp = page("teach=1")
+def _teacher(opened):
+    t, tp = opened("teach=1")
     return t, tp, t.class_link.klass.code
 
 
@@ -62,22 +62,22 @@ def test_a_class_code_is_short_unambiguous_and_names_its_process():
     assert classroom.normal(" ab-c d2 ") == "ABCD2" and classroom.normal("ABCD1") is None
 
 
-def test_the_teacher_opens_a_class_and_the_token_stays_on_the_teachers_page(page):
-    t, tp, code = _teacher(page)
+def test_the_teacher_opens_a_class_and_the_token_stays_on_the_teachers_page(opened):
+    t, tp, code = _teacher(opened)
     assert t.class_link.role == "teacher" and t.class_link.box.role == "teacher"
     token = t.class_link.box.token
     assert len(token) >= 20 and t.class_link.box.code == code
     assert parse_qs(t.query())["class"] == [code] and "teach" not in t.query()
-    s, sp = page(f"class={code.lower()}")
+    s, sp = opened(f"class={code.lower()}")
     assert s.class_link.role == "student" and s.class_link.following()
     seen = repr(sp.messages) + repr(s.class_link.box.param.values()) + s.query()
     assert token not in seen and token not in repr(tp.messages) and token not in t.query()
 
 
-def test_followers_take_the_teachers_settings_lesson_method_and_run_beside(page, tick_until):
-    t, tp, code = _teacher(page)
-    s1, p1 = page(f"class={code}")
-    s2, p2 = page(f"class={code}&alpha_rho=1.5")  # the class's settings win over the link's
+def test_followers_take_the_teachers_settings_lesson_method_and_run_beside(opened, tick_until):
+    t, tp, code = _teacher(opened)
+    s1, p1 = opened(f"class={code}")
+    s2, p2 = opened(f"class={code}&alpha_rho=1.5")  # the class's settings win over the link's
     assert s2.alpha_rho == t.alpha_rho
     t.alpha_rho = 0.7
     t.open_lesson(3)
@@ -92,15 +92,15 @@ def test_followers_take_the_teachers_settings_lesson_method_and_run_beside(page,
     assert t.class_link.box.census["students"] == 2 and t.class_link.box.census["following"] == 2
 
 
-def test_followers_take_the_teachers_playhead_and_a_late_page_starts_where_it_is(page, clock):
-    t, tp, code = _teacher(page)
-    s, sp = page(f"class={code}")
+def test_followers_take_the_teachers_playhead_and_a_late_page_starts_where_it_is(opened, clock):
+    t, tp, code = _teacher(opened)
+    s, sp = opened(f"class={code}")
     assert t.player.lead and not t.player.follow and s.player.follow and not s.player.lead
     t.player._handle_msg({"clock": {"t": 0.125, "playing": False, "speed": 0.05}})
     assert sp.sent("clock")[-1] == {"kind": "clock", "t": 0.125, "playing": False, "speed": 0.05}
     t.player._handle_msg({"clock": {"t": 0.2, "playing": True, "speed": 0.25}})
     clock.now += 0.4  # 0.4 s later a student joins: the teacher's playhead has moved 0.1 on
-    late, lp = page(f"class={code}")
+    late, lp = opened(f"class={code}")
     assert lp.sent("clock")[-1]["t"] == pytest.approx(0.2 + 0.25 * 0.4) and lp.sent("clock")[-1]["playing"]
     # a student's player cannot move the class's playhead, nor can a malformed one
     s.player._handle_msg({"clock": {"t": 0.5, "playing": True, "speed": 1.0}})
@@ -109,9 +109,9 @@ def test_followers_take_the_teachers_playhead_and_a_late_page_starts_where_it_is
     assert t.class_link.klass.clock["t"] == 0.2
 
 
-def test_a_student_leaves_explores_and_rejoins_at_the_teachers_state(page):
-    t, tp, code = _teacher(page)
-    s, sp = page(f"class={code}")
+def test_a_student_leaves_explores_and_rejoins_at_the_teachers_state(opened):
+    t, tp, code = _teacher(opened)
+    s, sp = opened(f"class={code}")
     form = s.class_link.form
     assert form.locked == class_link.LOCKED
     form._take({"name": "alpha_rho", "value": 0.3, "seq": 1})  # locked: refused, said
@@ -127,10 +127,10 @@ def test_a_student_leaves_explores_and_rejoins_at_the_teachers_state(page):
     assert sp.sent("clock"), "a page back with the teacher takes the teacher's playhead"
 
 
-def test_pause_keeps_everyone_following_free_lets_go_and_gather_brings_back(page):
-    t, tp, code = _teacher(page)
-    a, _ = page(f"class={code}")
-    b, _ = page(f"class={code}")
+def test_pause_keeps_everyone_following_free_lets_go_and_gather_brings_back(opened):
+    t, tp, code = _teacher(opened)
+    a, _ = opened(f"class={code}")
+    b, _ = opened(f"class={code}")
     b.class_link.take({"follow": False})
     b.class_link.form._take({"name": "gap", "value": 0.05, "seq": 1})
     t.class_link.take({"mode": "pause"})
@@ -148,9 +148,9 @@ def test_pause_keeps_everyone_following_free_lets_go_and_gather_brings_back(page
     assert _settings(a) == _settings(t) == _settings(b) and t.class_link.klass.mode == "follow"
 
 
-def test_a_student_cannot_drive_the_class_with_crafted_messages(page):
-    t, tp, code = _teacher(page)
-    s, sp = page(f"class={code}")
+def test_a_student_cannot_drive_the_class_with_crafted_messages(opened):
+    t, tp, code = _teacher(opened)
+    s, sp = opened(f"class={code}")
     before = (t.class_link.klass.mode, t.class_link.klass.state)
     for msg in ({"mode": "free"}, {"gather": True}, {"pick": "gap"}, {"mode": "pause"},
                 {"lead": "not-the-token"}, {"lead": 12}, {"follow": "yes"}):
@@ -159,17 +159,17 @@ def test_a_student_cannot_drive_the_class_with_crafted_messages(page):
     assert s.class_link.role == "student" and t.class_link.role == "teacher"
     with pytest.raises(classroom.Refused):
         t.class_link.klass.publish(s.class_link, "alpha_rho=0.1")
-    assert s.class_link.following() is False  # {"follow": "yes"} is not True: the student left, no more
+    assert s.class_link.following()  # {"follow": "yes"} is no choice: nothing changed
 
 
-def test_the_teachers_reload_leads_the_class_on_and_the_followers_keep_following(page, clock):
-    t, tp, code = _teacher(page)
+def test_the_teachers_reload_leads_the_class_on_and_the_followers_keep_following(opened, clock):
+    t, tp, code = _teacher(opened)
     token = t.class_link.box.token
-    s, sp = page(f"class={code}")
+    s, sp = opened(f"class={code}")
     t.close()  # the page reloads: its session ends, the class waits
     clock.now += classroom.GRACE_S - 1
     class_link.CLASSES.sweep()
-    again, ap = page(f"class={code}&" + t.settings_query())
+    again, ap = opened(f"class={code}&" + t.settings_query())
     assert again.class_link.role == "student"
     again.class_link.take({"lead": token})  # its fragment's token
     assert again.class_link.role == "teacher" and again.class_link.box.token == token
@@ -178,35 +178,35 @@ def test_the_teachers_reload_leads_the_class_on_and_the_followers_keep_following
     assert again.class_link.box.census["students"] == 1
 
 
-def test_a_class_ends_when_its_teacher_has_gone_or_after_12_hours(page, clock):
-    t, tp, code = _teacher(page)
-    s, sp = page(f"class={code}")
+def test_a_class_ends_when_its_teacher_has_gone_or_after_12_hours(opened, clock):
+    t, tp, code = _teacher(opened)
+    s, sp = opened(f"class={code}")
     t.close()
     clock.now += classroom.GRACE_S + 1
     class_link.CLASSES.sweep()
     assert s.class_link.role == "" and s.class_link.form.locked == "" and not s.player.follow
     assert f"class {code} has ended" in s.message and "class=" not in s.query()
-    late, _ = page(f"class={code}")
+    late, _ = opened(f"class={code}")
     assert late.class_link.role == "" and "no class" in late.message
-    t2, _, code2 = _teacher(page)
-    s2, _ = page(f"class={code2}")
+    t2, _, code2 = _teacher(opened)
+    s2, _ = opened(f"class={code2}")
     clock.now += classroom.LIFETIME_S + 1
     class_link.CLASSES.sweep()
     assert s2.class_link.role == "" and "12 hours" in s2.message and len(class_link.CLASSES) == 0
 
 
 @pytest.mark.parametrize("code", ["ZZZZZ", "abc", "A" * 40, "<b>x</b>"])
-def test_a_wrong_code_says_so_and_leaves_a_normal_page(page, code):
+def test_a_wrong_code_says_so_and_leaves_a_normal_page(opened, code):
     from urllib.parse import urlencode
-    s, sp = page(urlencode({"class": code}))
+    s, sp = opened(urlencode({"class": code}))
     assert s.class_link.role == "" and s.class_link.form.locked == "" and not s.player.follow
     assert ("no class" in s.message or "is not a class code" in s.message) and len(s.message) < 120
     assert "class=" not in s.query()
 
 
-def test_the_teacher_sees_how_many_follow_and_what_the_class_chose(page, tick_until):
-    t, tp, code = _teacher(page)
-    studs = [page(f"class={code}")[0] for _ in range(4)]
+def test_the_teacher_sees_how_many_follow_and_what_the_class_chose(opened, tick_until):
+    t, tp, code = _teacher(opened)
+    studs = [opened(f"class={code}")[0] for _ in range(4)]
     t.class_link.take({"mode": "free"})
     for k, s in enumerate(studs):
         s.class_link.form._take({"name": "alpha_rho", "value": [0.1, 0.1, 0.9, 1.9][k], "seq": 1})
