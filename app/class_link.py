@@ -18,6 +18,7 @@ shows the code, the buttons and, to the teacher, the class.
 """
 
 import asyncio
+import contextvars
 import logging
 from urllib.parse import parse_qs, urlencode
 
@@ -57,7 +58,9 @@ def _sweep_every(seconds=5.0):
         return
     from tornado.ioloop import PeriodicCallback
     timer = PeriodicCallback(lambda: CLASSES.sweep(), seconds * 1000)  # (the module's, even if replaced)
-    timer.start()
+    # started in an empty context: each tick is scheduled in the context it was started
+    # in, and a page's (its session's current document) would keep that page for good
+    contextvars.Context().run(timer.start)
     _sweeping.append(timer)
 
 

@@ -5,7 +5,8 @@ followed by a pause of the playhead on a new moment; the teacher's page is reloa
 halfway. Times are printed (benchmarks/class_follow.py measures them against the
 issue's targets); what is asserted: every page is served by the process that holds
 the class, every follower got every move's run and ends on the teacher's last run and
-playhead, the class survived the reload, and /liveness answered throughout."""
+playhead, the class survived the reload, /liveness answered throughout, and once the
+class has left no page of it is held."""
 
 import time
 
@@ -49,3 +50,11 @@ def test_sixty_followers_follow_their_teacher_through_a_reload(cluster):
     assert m["lost"] == []
     assert all(f.done.get(f.runs[-1][0]) == "done" for f in fs)
     assert probe.failures == [] and max(probe.times) < 5.0
+    # once the class has left, nothing of it holds a page (a timer started from the
+    # teacher's page once kept that page for good: app.class_link._sweep_every)
+    home = cluster.served[replica_of(code, 2)]  # (the other process had none of its pages)
+    last = home.wait_released(len(home.released()), timeout=90)
+    print(f"after the class left: (pages alive, in the pool, in open sessions, runs held) {last}")
+    assert last is not None, "no memory release after the class left"
+    alive, pool_, open_, _ = last
+    assert alive - pool_ - open_ == 0, home.leaks()

@@ -77,7 +77,10 @@ class Page:
         _, _, next_message = self.visit.channel
         try:
             while True:
-                msg = await next_message()
+                try:
+                    msg = await next_message()
+                except asyncio.TimeoutError:  # a quiet minute (the teacher has not moved): still open
+                    continue
                 self.messages += 1
                 if msg.msgtype != "PATCH-DOC":
                     continue
@@ -98,7 +101,7 @@ class Page:
                         self.clocks.append((now, data.get("t"), data.get("playing"), data.get("speed")))
                     if isinstance(data.get("done"), dict):
                         self.done[data.get("run")] = data["done"].get("status")
-        except (ConnectionError, asyncio.TimeoutError) as exc:
+        except ConnectionError as exc:
             self.error = self.error or f"{type(exc).__name__}: {exc}"
 
     async def send(self, model, data):
