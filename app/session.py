@@ -279,8 +279,9 @@ class Explorer(Links, Settings):
     def _status_text(self, rec):
         if rec.status == "done":
             shared = "" if self.runs.own("main") else " (shared)"
+            took = (rec.finished_at or rec.started_at or 0.0) - (rec.started_at or 0.0)  # (its end stamped after)
             return (f"run {rec.run_id} done: {rec.config.n_particles} particles, {rec.result.n_steps} steps in "
-                    f"{rec.finished_at - rec.started_at:.2f} s{shared}")
+                    f"{took:.2f} s{shared}")
         if rec.status == "failed":
             t_now = rec.frames[-1].t if rec.frames else 0.0
             return f"stopped at t = {t_now:.3f}: {rec.error}"

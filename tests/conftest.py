@@ -71,7 +71,7 @@ def page(page):
 #: the cluster (nginx and two processes: a room, a class) one after the other on the
 #: other, and the physics, the installs and the architecture checks beside them
 TIMED = ("app", "browser", "server")
-CLUSTER = ("test_room.py", "test_class.py", "test_class_follow.py")
+CLUSTER = ("test_room.py", "test_class.py", "test_teacher_lesson.py")
 #: of the timed folders, the ones that only install and serve (no timing)
 UNTIMED = ("test_image.py",)
 
