@@ -231,9 +231,6 @@ def summary(m):
 
 def run_lesson(base_url, *args, **kw):
     """``lesson`` on an event loop and thread of its own; returns its result and ``measure``'s."""
-    import threading
-    out = {}
-
     async def scenario():
         pages, followers, events, code = await lesson(base_url, *args, **kw)
         for p in list(pages) + list(followers):
@@ -241,16 +238,5 @@ def run_lesson(base_url, *args, **kw):
         await asyncio.sleep(0.2)
         return pages, followers, events, code
 
-    def target():
-        try:
-            out["value"] = asyncio.run(scenario())
-        except BaseException as exc:
-            out["error"] = exc
-
-    t = threading.Thread(target=target, name="sph1d-lesson")
-    t.start()
-    t.join()
-    if "error" in out:
-        raise out["error"]
-    pages, followers, events, code = out["value"]
-    return out["value"], measure(pages, followers, events)
+    pages, followers, events, code = visitors.on_own_loop(scenario, "sph1d-lesson")[0]
+    return (pages, followers, events, code), measure(pages, followers, events)

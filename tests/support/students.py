@@ -224,7 +224,6 @@ def run_class(base_url, n, moves, every, name="alpha_rho", values=None, query=""
     ``every`` s (``values(k, j)``: student k's j-th value; default: values no other student
     uses), on an event loop and thread of their own; ``while_running()`` runs meanwhile in
     the caller's thread (a chromium visitor). Returns (students, what while_running returned)."""
-    import threading
     values = values or (lambda k, j: round(0.05 + 0.001 * (k * moves + j) + 0.0003, 4))
 
     async def one(k):
@@ -238,21 +237,7 @@ def run_class(base_url, n, moves, every, name="alpha_rho", values=None, query=""
         await asyncio.sleep(0.2)
         return sts
 
-    out = {}
-
-    def target():
-        try:
-            out["value"] = asyncio.run(scenario())
-        except BaseException as exc:
-            out["error"] = exc
-
-    t = threading.Thread(target=target, name="sph1d-class")
-    t.start()
-    during = while_running() if while_running is not None else None
-    t.join()
-    if "error" in out:
-        raise out["error"]
-    return out["value"], during
+    return visitors.on_own_loop(scenario, "sph1d-class", while_running)
 
 
 def summary(students):

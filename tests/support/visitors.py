@@ -198,6 +198,14 @@ def run_crowd(base_url, n, within, hold=None, how=visit, **kw):
             await asyncio.sleep(0.2)  # the close frames go out
         return vs
 
+    return on_own_loop(scenario, "sph1d-visitors")[0]
+
+
+def on_own_loop(scenario, name, while_running=None):
+    """``asyncio.run(scenario())`` on a thread of its own (a caller's thread may have a
+    loop running, as pytest-playwright's sync API keeps one), ``while_running()`` in the
+    caller's thread meanwhile; returns (the scenario's value, while_running's), and
+    re-raises here what the scenario raised."""
     out = {}
 
     def target():
@@ -206,12 +214,13 @@ def run_crowd(base_url, n, within, hold=None, how=visit, **kw):
         except BaseException as exc:  # re-raised in the caller's thread
             out["error"] = exc
 
-    t = threading.Thread(target=target, name="sph1d-visitors")
+    t = threading.Thread(target=target, name=name)
     t.start()
+    during = while_running() if while_running is not None else None
     t.join()
     if "error" in out:
         raise out["error"]
-    return out["value"]
+    return out["value"], during
 
 
 def describe(name, visits, liveness=None):
